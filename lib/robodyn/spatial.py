@@ -1,0 +1,266 @@
+"""Spatial algebra in the Modern Robotics conventions (MR chapters 3 and 8).
+
+Twists are V = [w; v], wrenches F = [m; f]. Every function accepts leading batch dimensions: a (..., 3)
+array of vectors gives a (..., 3, 3) array of skew matrices, and so on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _checks
+
+__all__ = [
+    "skew",
+    "unskew",
+    "exp3",
+    "exp6",
+    "trans_inv",
+    "Ad",
+    "ad",
+    "spatial_inertia",
+    "inertia_in_frame",
+    "principal_axes",
+    "point_mass_inertia",
+    "parallel_axis",
+    "rigid_body_wrench",
+    "rigid_body_acceleration",
+    "kinetic_energy_of_body",
+]
+
+
+def skew(w) -> np.ndarray:
+    """[w]: the 3 x 3 skew-symmetric matrix with [w] p = w x p (MR eq. 3.30)."""
+    w = _checks.trailing("w", w, (3,))
+    return _skew(w)
+
+
+def _skew(w: np.ndarray) -> np.ndarray:
+    out = np.zeros(w.shape[:-1] + (3, 3))
+    out[..., 0, 1] = -w[..., 2]
+    out[..., 0, 2] = w[..., 1]
+    out[..., 1, 0] = w[..., 2]
+    out[..., 1, 2] = -w[..., 0]
+    out[..., 2, 0] = -w[..., 1]
+    out[..., 2, 1] = w[..., 0]
+    return out
+
+
+def unskew(W) -> np.ndarray:
+    """The vector w of a skew-symmetric matrix [w] (MR so3ToVec)."""
+    W = _checks.trailing("W", W, (3, 3))
+    return np.stack([W[..., 2, 1], W[..., 0, 2], W[..., 1, 0]], axis=-1)
+
+
+def _exp_parts(w: np.ndarray, v: np.ndarray, theta: np.ndarray):
+    """R and p of exp([S] theta) for S = (w, v), exact for any |w| (batched, no checks).
+
+    With phi = |w| theta and u = w / |w|: R = I + sin(phi) [u] + (1 - cos(phi)) [u]^2 and
+    p = (I theta + (1 - cos(phi)) / |w| [u] + (theta - sin(phi) / |w|) [u]^2) v, which is the closed form of the
+    se(3) matrix exponential (MR eq. 3.88 when |w| = 1); with w = 0 it is R = I, p = v theta.
+    """
+    wn = np.sqrt(np.sum(w * w, axis=-1))
+    rev = wn > _checks.SCREW_TOL
+    safe = np.where(rev, wn, 1.0)
+    u = w / safe[..., None]
+    phi = wn * theta
+    s, c = np.sin(phi), np.cos(phi)
+    U = _skew(u)
+    U2 = U @ U
+    eye = np.eye(3)
+    R = eye + s[..., None, None] * U + (1.0 - c)[..., None, None] * U2
+    a = np.where(rev, (1.0 - c) / safe, 0.0)
+    b = np.where(rev, theta - s / safe, 0.0)
+    Vm = theta[..., None, None] * eye + a[..., None, None] * U + b[..., None, None] * U2
+    p = (Vm @ v[..., None])[..., 0]
+    return R, p
+
+
+def exp3(w_theta) -> np.ndarray:
+    """exp([w theta]) in SO(3) by Rodrigues' formula (MR eq. 3.51); input is the 3-vector w theta."""
+    wt = _checks.trailing("w_theta", w_theta, (3,))
+    R, _ = _exp_parts(wt, np.zeros_like(wt), np.ones(wt.shape[:-1]))
+    return R
+
+
+def exp6(S, theta=1.0) -> np.ndarray:
+    """T = exp([S] theta) in SE(3) for a screw S = [w; v] (MR eq. 3.88, MatrixExp6 of VecTose3(S theta)).
+
+    Exact for any |w|, as MR's MatrixExp6 is (its 3-link example has an axis with |w| = sqrt(2)).
+    S is (..., 6), theta broadcasts against S's batch shape.
+    """
+    S = _checks.trailing("S", S, (6,), "a screw axis [w; v]")
+    theta = _checks.finite("theta", _checks.as_array("theta", theta))
+    batch = np.broadcast_shapes(S.shape[:-1], theta.shape)
+    S = np.broadcast_to(S, batch + (6,))
+    theta = np.broadcast_to(theta, batch)
+    R, p = _exp_parts(S[..., :3], S[..., 3:], theta)
+    return _homogeneous(R, p)
+
+
+def _homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    T = np.zeros(R.shape[:-2] + (4, 4))
+    T[..., :3, :3] = R
+    T[..., :3, 3] = p
+    T[..., 3, 3] = 1.0
+    return T
+
+
+def trans_inv(T) -> np.ndarray:
+    """T^-1 = [[R^T, -R^T p], [0, 1]] (MR eq. 3.64)."""
+    T = _checks.trailing("T", T, (4, 4))
+    return _trans_inv(T)
+
+
+def _trans_inv(T: np.ndarray) -> np.ndarray:
+    Rt = np.swapaxes(T[..., :3, :3], -1, -2)
+    return _homogeneous(Rt, -(Rt @ T[..., :3, 3:])[..., 0])
+
+
+def Ad(T) -> np.ndarray:
+    """[Ad_T] = [[R, 0], [[p] R, R]]: maps twists in {b} to twists in {a} for T = T_ab (MR def. 3.20)."""
+    T = _checks.trailing("T", T, (4, 4), "a homogeneous transform")
+    return _Ad(T)
+
+
+def _Ad(T: np.ndarray) -> np.ndarray:
+    R = T[..., :3, :3]
+    out = np.zeros(T.shape[:-2] + (6, 6))
+    out[..., :3, :3] = R
+    out[..., 3:, 3:] = R
+    out[..., 3:, :3] = _skew(T[..., :3, 3]) @ R
+    return out
+
+
+def ad(V) -> np.ndarray:
+    """[ad_V] = [[[w], 0], [[v], [w]]], so that ad_V1 V2 = [V1, V2], the Lie bracket (MR eq. 8.38)."""
+    V = _checks.trailing("V", V, (6,), "a twist [w; v]")
+    return _ad(V)
+
+
+def _ad(V: np.ndarray) -> np.ndarray:
+    W = _skew(V[..., :3])
+    out = np.zeros(V.shape[:-1] + (6, 6))
+    out[..., :3, :3] = W
+    out[..., 3:, 3:] = W
+    out[..., 3:, :3] = _skew(V[..., 3:])
+    return out
+
+
+def spatial_inertia(m, I_b) -> np.ndarray:
+    """G_b = [[I_b, 0], [0, m I]] for a body frame at the centre of mass (MR eq. 8.32).
+
+    Raises ValueError unless m > 0 and I_b is a valid rotational inertia (symmetric, positive semi-definite,
+    principal moments satisfying the triangle inequality).
+    """
+    m = float(_checks.fixed("m", m, ()))
+    I_b = _checks.fixed("I_b", I_b, (3, 3), "the 3 x 3 rotational inertia about the centre of mass")
+    check_mass(m, "m")
+    check_rotational_inertia(I_b, "I_b")
+    G = np.zeros((6, 6))
+    G[:3, :3] = I_b
+    G[3:, 3:] = m * np.eye(3)
+    return G
+
+
+def check_mass(m: float, name: str) -> None:
+    if not m > 0:
+        raise ValueError(f"{name} = {m:g}: a mass must be positive")
+
+
+def check_rotational_inertia(I: np.ndarray, name: str) -> None:
+    """Symmetric, positive semi-definite, triangle inequality on the principal moments (point masses allowed)."""
+    scale = max(1.0, float(np.max(np.abs(I))))
+    tol = _checks.INERTIA_TOL * scale
+    if np.max(np.abs(I - I.T)) > tol:
+        raise ValueError(f"{name} is not symmetric: a rotational inertia must equal its transpose")
+    lam = np.linalg.eigvalsh(0.5 * (I + I.T))
+    if lam[0] < -tol:
+        raise ValueError(
+            f"{name} has a negative principal moment ({lam[0]:.3g}): a rotational inertia must be positive "
+            "semi-definite"
+        )
+    if lam[0] + lam[1] < lam[2] - tol:
+        hint = ""
+        off = I - np.diag(np.diag(I))
+        if np.allclose(off, 0) and abs(I[0, 0]) <= tol and abs(I[1, 1]) <= tol and I[2, 2] > tol:
+            Izz = I[2, 2]
+            hint = (
+                f"; a planar link with scalar inertia I = {Izz:g} about z is the lamina "
+                f"diag(I/2, I/2, I) = diag({Izz / 2:g}, {Izz / 2:g}, {Izz:g}), which gives the same planar dynamics"
+            )
+        raise ValueError(
+            f"{name} has principal moments {lam[0]:.4g}, {lam[1]:.4g}, {lam[2]:.4g}, which break the triangle "
+            f"inequality (the two smaller must add up to at least the largest): no physical body has it{hint}"
+        )
+
+
+def inertia_in_frame(G_b, T_ba) -> np.ndarray:
+    """G_a = [Ad_{T_ba}]^T G_b [Ad_{T_ba}]: the spatial inertia expressed in frame {a} (MR eq. 8.42)."""
+    G_b = _checks.trailing("G_b", G_b, (6, 6))
+    T_ba = _checks.trailing("T_ba", T_ba, (4, 4))
+    A = _Ad(T_ba)
+    return np.swapaxes(A, -1, -2) @ G_b @ A
+
+
+def principal_axes(I_b):
+    """Principal moments (ascending) and R_bp, whose columns are the principal axes, with I_p = R_bp^T I_b R_bp.
+
+    R_bp is a rotation (det = +1), so it can be used as a frame. MR section 8.2.1.
+    """
+    I_b = _checks.fixed("I_b", I_b, (3, 3))
+    check_rotational_inertia(I_b, "I_b")
+    lam, R = np.linalg.eigh(0.5 * (I_b + I_b.T))
+    if np.linalg.det(R) < 0:
+        R[:, 2] = -R[:, 2]
+    return lam, R
+
+
+def point_mass_inertia(m, p) -> np.ndarray:
+    """I = -m [p]^2: rotational inertia about the origin of a point mass m at p (MR eq. 8.24, one term)."""
+    p = _checks.trailing("p", p, (3,))
+    m = _checks.as_array("m", m)
+    P = _skew(p)
+    return -np.asarray(m)[..., None, None] * (P @ P)
+
+
+def parallel_axis(I_c, m, q) -> np.ndarray:
+    """I_q = I_c + m (q^T q I - q q^T): inertia about a point displaced by q from the centre of mass (MR eq. 8.27).
+
+    The rotational inertia about the new point, in axes parallel to those of I_c (Steiner's theorem).
+    """
+    I_c = _checks.fixed("I_c", I_c, (3, 3))
+    q = _checks.fixed("q", q, (3,))
+    m = float(_checks.fixed("m", m, ()))
+    return I_c + m * (q @ q * np.eye(3) - np.outer(q, q))
+
+
+def rigid_body_wrench(G_b, V_b, dV_b) -> np.ndarray:
+    """F_b = G_b dV_b - [ad_{V_b}]^T G_b V_b: the Newton-Euler equation of one rigid body (MR eq. 8.41)."""
+    G_b = _checks.trailing("G_b", G_b, (6, 6))
+    V_b = _checks.trailing("V_b", V_b, (6,))
+    dV_b = _checks.trailing("dV_b", dV_b, (6,))
+    GV = (G_b @ V_b[..., None])[..., 0]
+    return (G_b @ dV_b[..., None])[..., 0] - (np.swapaxes(_ad(V_b), -1, -2) @ GV[..., None])[..., 0]
+
+
+def rigid_body_acceleration(G_b, V_b, F_b) -> np.ndarray:
+    """dV_b = G_b^-1 (F_b + [ad_{V_b}]^T G_b V_b): the forward counterpart of rigid_body_wrench.
+
+    Needs an invertible G_b (a body with positive principal moments; a point mass cannot be spun).
+    """
+    G_b = _checks.trailing("G_b", G_b, (6, 6))
+    V_b = _checks.trailing("V_b", V_b, (6,))
+    F_b = _checks.trailing("F_b", F_b, (6,))
+    if np.any(np.linalg.eigvalsh(0.5 * (G_b + np.swapaxes(G_b, -1, -2)))[..., 0] <= 0):
+        raise ValueError("G_b is singular (a point mass or a thin rod has no inverse): dV_b is not determined")
+    GV = (G_b @ V_b[..., None])[..., 0]
+    rhs = F_b + (np.swapaxes(_ad(V_b), -1, -2) @ GV[..., None])[..., 0]
+    return np.linalg.solve(G_b, rhs[..., None])[..., 0]
+
+
+def kinetic_energy_of_body(G_b, V_b) -> np.ndarray:
+    """K = 1/2 V_b^T G_b V_b (MR eq. 8.43)."""
+    G_b = _checks.trailing("G_b", G_b, (6, 6))
+    V_b = _checks.trailing("V_b", V_b, (6,))
+    return 0.5 * np.einsum("...i,...ij,...j->...", V_b, G_b, V_b)
