@@ -33,13 +33,18 @@ def machine() -> str:
 
 
 def main(argv: list[str]) -> int:
-    present = {m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")}
+    import bench
+
+    present = {m.name for m in pkgutil.iter_modules(bench.__path__) if not m.name.startswith("_")}
     wanted = argv or [s for s in SECTIONS if s in present] + sorted(present - set(SECTIONS))
     print(f"machine: {machine()}\n")
     print(f"| {'case':58} | {'robodyn':>10} | {'baseline':38} | {'baseline time':>13} | {'ratio':>8} | target |")
     print(f"|{'-' * 60}|{'-' * 12}|{'-' * 40}|{'-' * 15}|{'-' * 10}|--------|")
     failed = 0
     for name in wanted:
+        if name not in present:
+            print(f"no benchmark section {name!r}; known: {', '.join(sorted(present))}")
+            return 2
         mod = importlib.import_module(f"bench.{name}")
         for row in mod.run():
             ratio = "-" if row.ratio is None else f"{row.ratio:.1f}x"

@@ -62,14 +62,19 @@ def states(n: int, **named) -> tuple[tuple[int, ...], list[np.ndarray]]:
     """
     arrays = []
     for name, x in named.items():
-        a = as_array(name, x)
+        a = x if type(x) is np.ndarray and x.dtype == np.float64 else as_array(name, x)
         if a.ndim == 0 and n == 1:
             a = a.reshape(1)
         if a.ndim == 0 or a.shape[-1] != n:
             raise ValueError(
                 f"{name} has shape {_shape_str(a.shape)}, expected ({n},) or (N, {n}) for this {n}-joint chain"
             )
-        arrays.append(finite(name, a))
+        if not np.isfinite(a).all():
+            raise ValueError(f"{name} contains NaN or infinite values")
+        arrays.append(a)
+    shape = arrays[0].shape
+    if all(a.shape == shape for a in arrays):
+        return shape[:-1], arrays
     try:
         batch = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
     except ValueError:

@@ -142,6 +142,7 @@ class OpenChain:
         if actuators is not None and actuators.gear_ratio.shape != (n,):
             raise ValueError(f"actuators are given for {actuators.gear_ratio.shape[0]} joints, expected {n}")
         self.actuators = actuators
+        self._com_offset = bool(np.any(self.com != 0))
         self._precompute()
         for a in (self.M_list, self.G_list, self.S_list, self.gravity, self.mass, self.com):
             a.setflags(write=False)
@@ -163,31 +164,17 @@ class OpenChain:
         self._Minv_p = Minv[:, :3, 3].copy()
         self._Ad_tip = _Ad(Minv[n])  # Ad_{T_{n+1,n}}, constant: the end effector is fixed to link n
         self._adA = _ad(A)
-        # parts of exp(-[A_i] theta_i), precomputed per joint (see spatial._exp_parts)
-        w, v = A[:, :3], A[:, 3:]
-        wn = np.linalg.norm(w, axis=1)
-        self._rev = wn > _checks.SCREW_TOL
-        self._wn = np.where(self._rev, wn, 1.0)
-        U = _skew(w / self._wn[:, None])
-        self._U = U
-        self._U2 = U @ U
-        self._v = v
-        self._Uv = (U @ v[:, :, None])[..., 0]
-        self._U2v = (self._U2 @ v[:, :, None])[..., 0]
-        self._GA = self.G_list @ A[:, :, None]
+        self._L = np.tril(np.ones((n, n)))
+        self._exp_A = _ExpTable(A)
+        self._exp_S = _ExpTable(self.S_list.T)
+        self._exp_S_basis_T = np.ascontiguousarray(np.swapaxes(self._exp_S.basis, 1, 2))  # (n, 16, 6)
+        self._M_home4 = M_home[1:].copy()  # home poses M_1 .. M_{n+1}
 
     # ---------------------------------------------------------------- kinematics used by every algorithm
     def _link_transforms(self, theta: np.ndarray):
         """R, p of T_{i,i-1} = exp(-[A_i] theta_i) M_{i-1,i}^-1 for i = 1..n; theta (B, n) -> (B, n, 3, 3), (B, n, 3)."""
-        th = -theta
-        phi = th * self._wn
-        s, c = np.sin(phi), np.cos(phi)
-        s = np.where(self._rev, s, 0.0)
-        omc = np.where(self._rev, 1.0 - c, 0.0)
-        Re = np.eye(3) + s[..., None, None] * self._U + omc[..., None, None] * self._U2
-        a = omc / self._wn
-        b = np.where(self._rev, th - s / self._wn, 0.0)
-        pe = th[..., None] * self._v + a[..., None] * self._Uv + b[..., None] * self._U2v
+        E = self._exp_A(-theta)
+        Re, pe = E[..., :3, :3], E[..., :3, 3]
         R = Re @ self._Minv_R[: self.n]
         p = (Re @ self._Minv_p[: self.n, :, None])[..., 0] + pe
         return R, p
@@ -215,6 +202,50 @@ class OpenChain:
         joints = "".join(self.joint_types)
         act = ", with actuators" if self.actuators is not None else ""
         return f"OpenChain({self.name!r}, {self.n} joints {joints}, gravity={tuple(self.gravity)}{act})"
+
+
+class _ExpTable:
+    """exp([X_i] t_i) for fixed screws X_i (rows of an (n, 6) array), as a product with precomputed bases.
+
+    With phi = |w| t and u = w / |w|: R = I + sin(phi) [u] + (1 - cos(phi)) [u]^2 and
+    p = t v + (1 - cos(phi)) / |w| [u] v + (t - sin(phi) / |w|) [u]^2 v, the exact se(3) exponential for any |w|
+    (MR eq. 3.88 when |w| = 1). A prismatic screw (w = 0) has [u] = 0, so the same formula gives R = I, p = t v.
+    The 4 x 4 matrix is linear in the coefficients (1, sin, 1 - cos, t, (1 - cos)/|w|, t - sin/|w|), so all
+    joints and states are one matrix product with a per-joint (6, 16) basis.
+    """
+
+    def __init__(self, X: np.ndarray):
+        n = X.shape[0]
+        w, v = X[:, :3], X[:, 3:]
+        wn = np.linalg.norm(w, axis=1)
+        rev = wn > _checks.SCREW_TOL
+        self.wn0 = np.where(rev, wn, 0.0)  # phi = 0 for prismatic joints
+        self.wn = np.where(rev, wn, 1.0)
+        U = _skew(w / self.wn[:, None]) * rev[:, None, None]
+        U2 = U @ U
+        basis = np.zeros((n, 6, 4, 4))
+        basis[:, 0, :3, :3] = np.eye(3)
+        basis[:, 0, 3, 3] = 1.0
+        basis[:, 1, :3, :3] = U
+        basis[:, 2, :3, :3] = U2
+        basis[:, 3, :3, 3] = v
+        basis[:, 4, :3, 3] = (U @ v[:, :, None])[..., 0]
+        basis[:, 5, :3, 3] = (U2 @ v[:, :, None])[..., 0]
+        self.basis = basis.reshape(n, 6, 16)
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        """t (B, n) -> exp([X_i] t_i) as (B, n, 4, 4)."""
+        phi = t * self.wn0
+        s = np.sin(phi)
+        coef = np.empty(t.shape + (1, 6))
+        coef[..., 0, 0] = 1.0
+        coef[..., 0, 1] = s
+        omc = coef[..., 0, 2]
+        np.subtract(1.0, np.cos(phi), out=omc)
+        coef[..., 0, 3] = t
+        coef[..., 0, 4] = omc / self.wn
+        coef[..., 0, 5] = t - s / self.wn
+        return (coef @ self.basis).reshape(t.shape + (4, 4))
 
 
 def _check_rigid(T: np.ndarray, name: str) -> None:

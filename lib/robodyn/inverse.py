@@ -18,8 +18,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _checks
+from . import _checks, _soa
 from .chain import OpenChain
+from .kinematics import _cross, _pose, _wrench_to_space
+from .spatial import _ad
 
 __all__ = ["inverse_dynamics", "rnea_trace", "RneaTrace"]
 
@@ -44,18 +46,9 @@ class RneaTrace(NamedTuple):
     tau: np.ndarray
 
 
-def _cross(a, b):
-    """a x b on the last axis (faster than np.cross for the small batched arrays used here)."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
-
-
-def ad_transpose_times(V, F):
-    """[ad_V]^T F = (-(w x m) - (v x f), -(w x f)) for V = (w, v), F = (m, f), on the last axis."""
-    w, v = V[..., :3], V[..., 3:]
-    m, f = F[..., :3], F[..., 3:]
-    return np.concatenate([-_cross(w, m) - _cross(v, f), -_cross(w, f)], axis=-1)
+def _ad_T_times(V, F):
+    """[ad_V]^T F on the last axis, batched."""
+    return (np.swapaxes(_ad(V), -1, -2) @ F[..., None])[..., 0]
 
 
 def _forward_pass(chain: OpenChain, theta, dtheta, ddtheta, dV0):
@@ -79,14 +72,14 @@ def _forward_pass(chain: OpenChain, theta, dtheta, ddtheta, dV0):
     return Adm, R, p, V, dV
 
 
-def _rnea(chain: OpenChain, theta, dtheta, ddtheta, gvec, F_tip, trace=False, rigid_only=False):
-    """The Newton-Euler recursion on flat batches (B, n); F_tip is (B, 6) or None. No input checks."""
+def _rnea_links(chain: OpenChain, theta, dtheta, ddtheta, gvec, F_tip):
+    """MR's link-frame recursion, step by step, on flat batches (B, n); F_tip (B, 6) or None. No input checks."""
     dV0 = np.concatenate([np.zeros(3), -gvec])
     Adm, R, p, V, dV = _forward_pass(chain, theta, dtheta, ddtheta, dV0)
     B, n = theta.shape
     G = chain.G_list
     GV = np.einsum("nij,bnj->bni", G, V)
-    local = np.einsum("nij,bnj->bni", G, dV) - ad_transpose_times(V, GV)
+    local = np.einsum("nij,bnj->bni", G, dV) - _ad_T_times(V, GV)
     F = np.empty((B, n, 6))
     Fi = None
     if F_tip is not None:
@@ -100,12 +93,47 @@ def _rnea(chain: OpenChain, theta, dtheta, ddtheta, gvec, F_tip, trace=False, ri
         if i > 0:
             Fi = (Fi[:, None, :] @ Adm[:, i])[:, 0]  # [Ad_{T_{i,i-1}}]^T F_i as a row vector
     tau = np.einsum("bni,ni->bn", F, chain.A)
+    return Adm, R, p, V, dV, F, _with_actuators(chain, tau, dtheta, ddtheta)
+
+
+def _with_actuators(chain: OpenChain, tau, dtheta, ddtheta):
+    """Add the rotor inertia G^2 I_rotor ddtheta and joint friction when the chain carries actuators."""
     act = chain.actuators
-    if act is not None and not rigid_only:
-        tau = tau + act.apparent_inertia * ddtheta + act.viscous * dtheta + act.coulomb * np.sign(dtheta)
-    if not trace:
+    if act is None:
         return tau
-    return Adm, R, p, V, dV, F, tau
+    return tau + act.apparent_inertia * ddtheta + act.viscous * dtheta + act.coulomb * np.sign(dtheta)
+
+
+def _rnea(chain: OpenChain, theta, dtheta, ddtheta, gvec, F_tip, rigid=False):
+    """Newton-Euler in the base frame on flat batches (B, n); F_tip (B, 6) in {n+1} or None. No input checks.
+
+    With spatial twists V_i = sum_{j<=i} S_j dtheta_j and accelerations
+    dV_i = dV_0 + sum_{j<=i} (S_j ddtheta_j + [ad_{V_j}] S_j dtheta_j), each link's Newton-Euler wrench is
+    evaluated in its own frame (where G_i is constant) and brought to the base frame; the wrench through
+    joint i is the sum of those of links i..n plus F_tip, and tau_i = S_i^T F_i. Same result as MR's
+    link-frame recursion (rnea_trace), with every step vectorized over links and states.
+    """
+    if theta.shape[0] >= _soa.SOA_MIN_BATCH:
+        tau = _soa.rnea(chain, theta, dtheta, ddtheta, gvec, F_tip)
+        return tau if rigid else _with_actuators(chain, tau, dtheta, ddtheta)
+    pose = _pose(chain, theta)
+    S, X, Xi = pose.S, pose.X, pose.Xi
+    L = chain._L  # lower-triangular ones: L @ x sums links 1..i (a cumulative sum as one matrix product)
+    V = L @ (S * dtheta[..., None])
+    Vb = (Xi @ V[..., None])[..., 0]
+    # [ad_{V_i}] S_i dtheta_i, computed in frame {i} as -[ad_{A_i}] V_b,i dtheta_i and brought to the base frame
+    cor = (X @ (chain._adA @ Vb[..., None]))[..., 0] * dtheta[..., None]
+    dV = L @ (S * ddtheta[..., None] - cor) + np.concatenate([np.zeros(3), -gvec])
+    dVb = (Xi @ dV[..., None])[..., 0]
+    G = chain.G_list
+    GV = G @ Vb[..., None]
+    Wb = G @ dVb[..., None] - np.swapaxes(_ad(Vb), -1, -2) @ GV
+    W = (np.swapaxes(Xi, -1, -2) @ Wb)[..., 0]
+    F = L.T @ W  # the wrench through joint i: links i..n
+    if F_tip is not None:
+        F = F + _wrench_to_space(pose.R[:, -1], pose.p[:, -1], F_tip)[:, None, :]
+    tau = (S[..., None, :] @ F[..., :, None])[..., 0, 0]
+    return tau if rigid else _with_actuators(chain, tau, dtheta, ddtheta)
 
 
 def inverse_dynamics(chain: OpenChain, theta, dtheta, ddtheta, g=None, F_tip=None) -> np.ndarray:
@@ -145,7 +173,7 @@ def rnea_trace(chain: OpenChain, theta, dtheta, ddtheta, g=None, F_tip=None) -> 
     n = chain.n
     flat = lambda a: a.reshape(-1, n)  # noqa: E731
     Ff = None if Fw is None else Fw.reshape(-1, 6)
-    Adm, R, p, V, dV, F, tau = _rnea(chain, flat(theta), flat(dtheta), flat(ddtheta), gvec, Ff, trace=True)
+    Adm, R, p, V, dV, F, tau = _rnea_links(chain, flat(theta), flat(dtheta), flat(ddtheta), gvec, Ff)
     B = R.shape[0]
     T = np.zeros((B, n + 2, 4, 4))
     T[:, 0] = np.eye(4)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _checks
-from .chain import Actuators, OpenChain
+from .chain import OpenChain
 
 __all__ = ["rp_arm", "planar_2r", "planar_nr", "mr_3link", "ur5", "lamina", "translation"]
 
@@ -163,8 +163,3 @@ def ur5(actuators=None):
     ], dtype=float).T
     return OpenChain([M01, M12, M23, M34, M45, M56, M67], G, S_list, gravity=(0.0, 0.0, -9.81),
                      actuators=actuators, name="UR5")
-
-
-def with_geared_motors(chain: OpenChain, gear_ratio, rotor_inertia, viscous=0.0, coulomb=0.0, efficiency=1.0):
-    """chain with the same geared motor model at every joint (see robodyn.chain.Actuators)."""
-    return chain.with_actuators(Actuators.make(chain.n, gear_ratio, rotor_inertia, viscous, coulomb, efficiency))

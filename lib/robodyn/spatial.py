@@ -35,15 +35,24 @@ def skew(w) -> np.ndarray:
     return _skew(w)
 
 
+# Index tables: a skew matrix (or an ad matrix) is a gather of the vector's entries times fixed signs, two numpy
+# operations whatever the batch shape. The algorithms call these on small arrays thousands of times, where
+# the number of numpy calls, not the arithmetic, sets the speed.
+_SKEW_IDX = np.array([0, 2, 1, 2, 0, 0, 1, 0, 0])
+_SKEW_SIGN = np.array([0.0, -1, 1, 1, 0, -1, -1, 1, 0])
+_AD_IDX = np.zeros(36, dtype=int)
+_AD_SIGN = np.zeros(36)
+for _r in range(3):
+    for _c in range(3):
+        _k = 3 * _r + _c
+        for _off, _src in ((0, 0), (21, 0), (18, 3)):  # [w] top-left, [w] bottom-right, [v] bottom-left
+            _pos = 6 * (_r + (3 if _off else 0)) + _c + (3 if _off == 21 else 0)
+            _AD_IDX[_pos] = _SKEW_IDX[_k] + _src
+            _AD_SIGN[_pos] = _SKEW_SIGN[_k]
+
+
 def _skew(w: np.ndarray) -> np.ndarray:
-    out = np.zeros(w.shape[:-1] + (3, 3))
-    out[..., 0, 1] = -w[..., 2]
-    out[..., 0, 2] = w[..., 1]
-    out[..., 1, 0] = w[..., 2]
-    out[..., 1, 2] = -w[..., 0]
-    out[..., 2, 0] = -w[..., 1]
-    out[..., 2, 1] = w[..., 0]
-    return out
+    return (w[..., _SKEW_IDX] * _SKEW_SIGN).reshape(w.shape[:-1] + (3, 3))
 
 
 def unskew(W) -> np.ndarray:
@@ -139,12 +148,7 @@ def ad(V) -> np.ndarray:
 
 
 def _ad(V: np.ndarray) -> np.ndarray:
-    W = _skew(V[..., :3])
-    out = np.zeros(V.shape[:-1] + (6, 6))
-    out[..., :3, :3] = W
-    out[..., 3:, 3:] = W
-    out[..., 3:, :3] = _skew(V[..., 3:])
-    return out
+    return (V[..., _AD_IDX] * _AD_SIGN).reshape(V.shape[:-1] + (6, 6))
 
 
 def spatial_inertia(m, I_b) -> np.ndarray:

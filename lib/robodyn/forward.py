@@ -1,0 +1,211 @@
+"""Forward dynamics and simulation (MR section 8.5, ForwardDynamics and ForwardDynamicsTrajectory).
+
+ddtheta = M(theta)^-1 (tau - c(theta, dtheta) - g(theta) - J^T(theta) F_tip), by the articulated-body
+algorithm or by the course's route (bias torque from one inverse-dynamics call, M, a linear solve), and
+integrators that turn it into trajectories.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, NamedTuple
+
+import numpy as np
+
+from . import _checks
+from .chain import OpenChain
+from .inverse import _ad_T_times, _rnea
+from .kinematics import _pose, _wrench_to_space
+from .terms import _crba, kinetic_energy, potential_energy
+
+__all__ = ["forward_dynamics", "euler", "semi_implicit_euler", "rk4", "simulate", "Trajectory", "INTEGRATORS"]
+
+
+def _aba(chain: OpenChain, theta, dtheta, tau, gvec, F_tip):
+    """Articulated-body algorithm in the base frame on flat batches (B, n). No input checks.
+
+    Featherstone's three passes with every quantity in the base frame, so no frame changes are needed between
+    a link and its parent: (1) twists V_i, velocity-product accelerations c_i = [ad_{V_i}] S_i dtheta_i and
+    bias wrenches p_i = -[ad_{V_i}]^T G_s,i V_i; (2) from the tip inwards, articulated inertias I^A_i and
+    bias wrenches p^A_i, U_i = I^A_i S_i, D_i = S_i^T U_i (+ rotor inertia), u_i = tau_i - S_i^T p^A_i
+    (- friction), passing I^A_i - U_i U_i^T / D_i and p^A_i + I^a_i c_i + U_i u_i / D_i to the parent;
+    (3) from the base outwards, ddtheta_i = (u_i - U_i^T (a_{i-1} + c_i)) / D_i, a_i = a_{i-1} + c_i + S_i ddtheta_i.
+    """
+    B, n = theta.shape
+    pose = _pose(chain, theta)
+    S, X, Xi = pose.S, pose.X, pose.Xi
+    XiT = np.swapaxes(Xi, -1, -2)
+    Gs = XiT @ chain.G_list @ Xi
+    V = chain._L @ (S * dtheta[..., None])
+    Vb = (Xi @ V[..., None])[..., 0]
+    c = -(X @ (chain._adA @ Vb[..., None]))[..., 0] * dtheta[..., None]
+    GVb = (chain.G_list @ Vb[..., None])[..., 0]
+    pb = -_ad_T_times(Vb, GVb)
+    p = (XiT @ pb[..., None])[..., 0]
+    if F_tip is not None:
+        p[:, -1] += _wrench_to_space(pose.R[:, -1], pose.p[:, -1], F_tip)
+    u = tau.copy()
+    D = np.zeros((B, n))
+    act = chain.actuators
+    if act is not None:
+        u -= act.viscous * dtheta + act.coulomb * np.sign(dtheta)
+        D += act.apparent_inertia
+    U = np.empty((B, n, 6))
+    IA = Gs[:, n - 1]
+    pA = p[:, n - 1]
+    for i in range(n - 1, -1, -1):
+        Si = S[:, i]
+        Ui = (IA @ Si[..., None])[..., 0]
+        Di = D[:, i] + (Si[:, None, :] @ Ui[:, :, None])[:, 0, 0]
+        ui = u[:, i] - (Si[:, None, :] @ pA[:, :, None])[:, 0, 0]
+        U[:, i], D[:, i], u[:, i] = Ui, Di, ui
+        if i > 0:
+            Ub = Ui / Di[:, None]
+            Ia = IA - Ui[:, :, None] * Ub[:, None, :]
+            pA = p[:, i - 1] + pA + (Ia @ c[:, i, :, None])[..., 0] + Ub * ui[:, None]
+            IA = Gs[:, i - 1] + Ia
+    ddtheta = np.empty((B, n))
+    a = np.zeros((B, 6))
+    a[:, 3:] = -gvec
+    for i in range(n):
+        a = a + c[:, i]
+        ddi = (u[:, i] - (U[:, i, None, :] @ a[:, :, None])[:, 0, 0]) / D[:, i]
+        ddtheta[:, i] = ddi
+        a = a + S[:, i] * ddi[:, None]
+    return ddtheta
+
+
+def _solve(chain: OpenChain, theta, dtheta, tau, gvec, F_tip):
+    """The course's route on flat batches: tau_bias = ID(theta, dtheta, 0), M by CRBA, M ddtheta = tau - tau_bias."""
+    bias = _rnea(chain, theta, dtheta, np.zeros_like(theta), gvec, F_tip)
+    M = _crba(chain, theta)
+    return np.linalg.solve(M, (tau - bias)[..., None])[..., 0]
+
+
+_METHODS = {"aba": _aba, "solve": _solve}
+
+
+def forward_dynamics(chain: OpenChain, theta, dtheta, tau, g=None, F_tip=None, method: str = "aba") -> np.ndarray:
+    """ddtheta = M^-1 (tau - c(theta, dtheta) - g(theta) - J^T F_tip): the joint accelerations that tau produces.
+
+    MR section 8.5 (ForwardDynamics). method="aba" (default): the articulated-body algorithm, O(n).
+    method="solve": the course's route, tau_bias from one inverse-dynamics call with ddtheta = 0, M from
+    the composite-rigid-body algorithm, then a linear solve.
+    Arguments as in inverse_dynamics (F_tip in the end-effector frame); shapes (n,) or (..., n).
+    With actuators: rotor inertias join M's diagonal and friction opposes the motion.
+    Identity (tested): inverse_dynamics(theta, dtheta, forward_dynamics(theta, dtheta, tau)) == tau.
+    """
+    fd = _METHODS[_checks.choice("method", method, tuple(_METHODS))]
+    batch, (th, dth, tq) = _checks.states(chain.n, theta=theta, dtheta=dtheta, tau=tau)
+    gvec = _checks.gravity(g, chain.gravity)
+    F = _checks.wrench("F_tip", F_tip, batch)
+    n = chain.n
+    Ff = None if F is None else F.reshape(-1, 6)
+    dd = fd(chain, th.reshape(-1, n), dth.reshape(-1, n), tq.reshape(-1, n), gvec, Ff)
+    return dd.reshape(batch + (n,))
+
+
+# ------------------------------------------------------------------------------------------------ integrators
+# Each integrator advances (theta, dtheta) by one step dt of  theta'' = f(t, theta, dtheta).
+
+
+def euler(f: Callable, t: float, theta: np.ndarray, dtheta: np.ndarray, dt: float):
+    """Explicit Euler (MR's EulerStep): theta += dt dtheta, dtheta += dt f(t, theta, dtheta). First order."""
+    dd = f(t, theta, dtheta)
+    return theta + dt * dtheta, dtheta + dt * dd
+
+
+def semi_implicit_euler(f: Callable, t: float, theta: np.ndarray, dtheta: np.ndarray, dt: float):
+    """Symplectic Euler: dtheta += dt f(t, theta, dtheta), then theta += dt (new dtheta). First order, bounded energy drift."""
+    dtheta = dtheta + dt * f(t, theta, dtheta)
+    return theta + dt * dtheta, dtheta
+
+
+def rk4(f: Callable, t: float, theta: np.ndarray, dtheta: np.ndarray, dt: float):
+    """Classical fourth-order Runge-Kutta on the state (theta, dtheta)."""
+    h = 0.5 * dt
+    k1v, k1a = dtheta, f(t, theta, dtheta)
+    k2v = dtheta + h * k1a
+    k2a = f(t + h, theta + h * k1v, k2v)
+    k3v = dtheta + h * k2a
+    k3a = f(t + h, theta + h * k2v, k3v)
+    k4v = dtheta + dt * k3a
+    k4a = f(t + dt, theta + dt * k3v, k4v)
+    s = dt / 6.0
+    return theta + s * (k1v + 2 * k2v + 2 * k3v + k4v), dtheta + s * (k1a + 2 * k2a + 2 * k3a + k4a)
+
+
+INTEGRATORS = {"euler": euler, "semi_implicit_euler": semi_implicit_euler, "rk4": rk4}
+
+
+class Trajectory(NamedTuple):
+    """A simulated motion: t (steps + 1,), theta and dtheta (steps + 1, ..., n), energy = K + P (steps + 1, ...)."""
+
+    t: np.ndarray
+    theta: np.ndarray
+    dtheta: np.ndarray
+    energy: np.ndarray
+
+
+def simulate(chain: OpenChain, theta0, dtheta0, tau, dt: float, steps: int, integrator: str = "rk4", g=None,
+             F_tip=None) -> Trajectory:
+    """Integrate the forward dynamics from (theta0, dtheta0) for `steps` steps of length dt.
+
+    tau is a constant (n,) torque, a (steps, n) array (held over each step, as MR's
+    ForwardDynamicsTrajectory does) or a callable tau(t, theta, dtheta) -> (n,) evaluated wherever the
+    integrator needs it. theta0 may carry batch dimensions (simulate many robots at once). The energy
+    K + P is reported at every sample; it is conserved when tau = 0 and the chain has no friction.
+    """
+    integrate = INTEGRATORS[_checks.choice("integrator", integrator, tuple(INTEGRATORS))]
+    if not isinstance(steps, (int, np.integer)) or isinstance(steps, bool) or steps < 0:
+        raise ValueError(f"steps = {steps!r}: expected a non-negative integer number of steps")
+    dt = float(_checks.fixed("dt", dt, ()))
+    if not dt > 0:
+        raise ValueError(f"dt = {dt:g}: the time step must be positive")
+    n = chain.n
+    batch, (th, dth) = _checks.states(n, theta0=theta0, dtheta0=dtheta0)
+    gvec = _checks.gravity(g, chain.gravity)
+    F = _checks.wrench("F_tip", F_tip, batch)
+    Ff = None if F is None else F.reshape(-1, 6)
+    th = th.reshape(-1, n).copy()
+    dth = dth.reshape(-1, n).copy()
+    B = th.shape[0]
+
+    if callable(tau):
+        def torque(t, q, dq):
+            out = _checks.as_array("tau(t, theta, dtheta)", tau(t, q.reshape(batch + (n,)), dq.reshape(batch + (n,))))
+            try:
+                return np.broadcast_to(out, batch + (n,)).reshape(B, n)
+            except ValueError:
+                raise ValueError(f"tau(t, theta, dtheta) returned shape {out.shape}, expected ({n},)") from None
+        schedule = None
+    else:
+        tq = _checks.as_array("tau", tau)
+        if tq.shape == (n,) or tq.shape == batch + (n,):
+            schedule = None
+            const = np.broadcast_to(tq, batch + (n,)).reshape(B, n)
+            torque = lambda t, q, dq: const  # noqa: E731
+        elif tq.ndim >= 2 and tq.shape[0] == steps and tq.shape[-1] == n:
+            schedule = np.broadcast_to(tq, (steps,) + batch + (n,)).reshape(steps, B, n)
+            torque = None
+        else:
+            raise ValueError(f"tau has shape {tq.shape}, expected ({n},), a ({steps}, {n}) schedule, or a callable")
+        _checks.finite("tau", tq)
+
+    thetas = np.empty((steps + 1, B, n))
+    dthetas = np.empty((steps + 1, B, n))
+    thetas[0], dthetas[0] = th, dth
+    for k in range(steps):
+        tk = k * dt
+        if schedule is not None:
+            tau_k = schedule[k]
+            f = lambda t, q, dq, tau_k=tau_k: _aba(chain, q, dq, tau_k, gvec, Ff)  # noqa: E731
+        else:
+            f = lambda t, q, dq: _aba(chain, q, dq, torque(t, q, dq), gvec, Ff)  # noqa: E731
+        th, dth = integrate(f, tk, th, dth, dt)
+        thetas[k + 1], dthetas[k + 1] = th, dth
+    t = dt * np.arange(steps + 1)
+    flat_th = thetas.reshape(-1, n)
+    flat_dth = dthetas.reshape(-1, n)
+    energy = (kinetic_energy(chain, flat_th, flat_dth) + potential_energy(chain, flat_th, gvec)).reshape(steps + 1, B)
+    shape = (steps + 1,) + batch
+    return Trajectory(t, thetas.reshape(shape + (n,)), dthetas.reshape(shape + (n,)), energy.reshape(shape))
