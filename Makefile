@@ -5,24 +5,52 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: setup test bench lab clean
+# make release [ASSIGNMENT=04_mass_matrix]; make grade [FROM=folder|file.zip|exchange] [ASSIGNMENT=...]
+ASSIGNMENT ?=
+FROM ?=
+# Jupyter refuses to run as root (containers, CI) without this flag.
+LAB_FLAGS ?= $(if $(filter 0,$(shell id -u)),--allow-root)
+
+# release/ and the others are folders too: without .PHONY, make would call them up to date.
+.PHONY: setup test bench lab release grade clean drop-slow-imports
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(MAKE) --no-print-directory drop-slow-imports
 	touch $(STAMP)
 
-setup: $(STAMP)
+# jsonschema imports rfc3987_syntax when it is installed, which costs every Jupyter and nbgrader process about
+# 2 s; nothing of ours needs the IRI formats it validates.
+drop-slow-imports:
+	if $(BIN)/python -m pip show --quiet rfc3987-syntax >/dev/null 2>&1; then \
+		$(BIN)/python -m pip uninstall -y rfc3987-syntax; fi
 
+setup: $(STAMP) drop-slow-imports
+
+# The browser tests drive Debian's Chromium; the script installs it with apt when missing (never a browser download).
 test: $(STAMP)
+	bash tests/browser/install_chromium.sh
 	$(BIN)/python -m pytest -q
 
 bench: $(STAMP)
 	$(BIN)/python -m bench
 
+# JupyterLab at the course root, where nbgrader_config.py is, with nbgrader's assignment list, formgrader and
+# validate extensions.
 lab: $(STAMP)
-	$(BIN)/jupyter lab --notebook-dir=.
+	$(BIN)/python -m course lab-check || { \
+		for e in formgrader assignment_list validate_assignment course_list; do \
+			$(BIN)/jupyter server extension enable --sys-prefix nbgrader.server_extensions.$$e; done; \
+		$(BIN)/jupyter labextension enable @jupyter/nbgrader && $(BIN)/python -m course lab-check; }
+	cd $(CURDIR) && $(BIN)/jupyter lab --ServerApp.root_dir=$(CURDIR) $(LAB_FLAGS)
+
+release: $(STAMP)
+	$(BIN)/python -m course build $(ASSIGNMENT)
+
+grade: $(STAMP)
+	$(BIN)/python -m course grade $(if $(FROM),--from $(FROM),$(if $(ASSIGNMENT),,--demo)) $(ASSIGNMENT)
 
 clean:
 	rm -rf $(VENV) build *.egg-info

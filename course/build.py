@@ -1,0 +1,513 @@
+"""`python -m course build [ASSIGNMENT]`: lint source/, generate release/ with nbgrader, verify the release.
+
+    problems = lint(root, ["04_mass_matrix"], OUTLINE)     # [] when the notebook follows the conventions
+    status = build(root)                                  # 0 ok, 1 problems found, 2 bad arguments
+    status = build(root, check=True)                      # also 1 when release/ differs from a fresh build
+
+The release is generated in a temporary course directory (nbgrader's GenerateAssignment, in this process,
+without a gradebook), checked there, and only then copied into release/, so a failed build never leaves a
+half-written release and never creates gradebook.db in the repository.
+"""
+
+from __future__ import annotations
+
+import ast
+import filecmp
+import os
+import re
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import nbformat
+
+from . import checks
+from . import notebooks as nbu
+from .outline import OUTLINE, Assignment, Outline
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+CONFIG_NAME = "nbgrader_config.py"
+
+_GRADE_ID = re.compile(r"^[a-z][a-z0-9_]*$")
+_AUTO_ID = re.compile(r"^cell-[0-9a-f]{8,}$")  # what the create-assignment extension invents; not stable
+_FRESH = re.compile(
+    r"^\s*(\w+)\s*=\s*(importlib\.reload\(\s*course\.checks\s*\)|course\.checks\.fresh\(\s*\))", re.M
+)
+
+
+@dataclass(frozen=True)
+class Problem:
+    path: str
+    message: str
+    cell: int | None = None
+    grade_id: str | None = None
+
+    def __str__(self) -> str:
+        where = self.path
+        if self.cell is not None:
+            where += f": cell {self.cell}" + (f" ({self.grade_id})" if self.grade_id else "")
+        return f"{where}: {self.message}"
+
+
+def discover(root: str | Path) -> list[str]:
+    """Assignment ids present in root/source (folders NN_name holding NN_name.ipynb), in order."""
+    src = Path(root) / "source"
+    if not src.is_dir():
+        return []
+    return sorted(
+        p.name
+        for p in src.iterdir()
+        if p.is_dir() and re.match(r"^\d\d_", p.name) and (p / f"{p.name}.ipynb").is_file()
+    )
+
+
+def notebook_path(root: str | Path, step: str, assignment_id: str) -> Path:
+    return Path(root) / step / assignment_id / f"{assignment_id}.ipynb"
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Lint
+
+
+def _call_name(node: ast.AST) -> str | None:
+    if isinstance(node, ast.Attribute):
+        return node.attr
+    if isinstance(node, ast.Name):
+        return node.id
+    return None
+
+
+def final_check(source: str) -> tuple[str | None, ast.Call | None]:
+    """(complaint or None, the final check call) for a test cell's code."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError as e:
+        return f"does not parse: {e.msg} (line {e.lineno})", None
+    if not tree.body:
+        return "is empty; it must end in a check call", None
+    last = tree.body[-1]
+    if not (isinstance(last, ast.Expr) and isinstance(last.value, ast.Call)):
+        return f"ends in a {type(last).__name__} statement, not in a call of course.checks", None
+    name = _call_name(last.value.func)
+    if name not in checks.CHECKS:
+        return (
+            f"ends in a call of {name or 'an expression'}, not of a check ({', '.join(checks.CHECKS)})",
+            None,
+        )
+    return None, last.value
+
+
+def _points_of(call: ast.Call) -> float | None:
+    for kw in call.keywords:
+        if kw.arg == "points":
+            try:
+                value = ast.literal_eval(kw.value)
+            except ValueError:
+                return None
+            return float(value) if isinstance(value, (int, float)) else None
+    return None
+
+
+def _lint_test_cell(cell, add) -> None:
+    m = nbu.meta(cell)
+    if not m.get("locked"):
+        add("a test cell must be locked (nbgrader restores only locked cells a student edits)")
+    hidden, visible = nbu.split_regions(cell.source, nbu.HIDDEN)
+    for label, src in (("the cell", cell.source), ("its visible part", "\n".join(visible))):
+        complaint, call = final_check(src)
+        if complaint:
+            add(f"{label} {complaint}")
+            continue
+        got = _points_of(call)
+        if got is None:
+            add(f"{label} ends in a check without a literal points=... argument")
+        elif got != nbu.points(cell):
+            add(f"{label} ends in a check worth {got:g} points, but the cell has {nbu.points(cell):g}")
+    if not hidden:
+        add(
+            "a test cell needs hidden tests (### BEGIN HIDDEN TESTS): a visible check alone trusts objects "
+            "the "
+            "student can replace"
+        )
+    else:
+        body = "\n".join(hidden)
+        fresh = _FRESH.search(body)
+        _, call = final_check(cell.source)
+        if fresh is None:
+            add(
+                "its hidden tests must take a fresh copy of the checks first: "
+                "`ck = importlib.reload(course.checks)`"
+            )
+        elif call is not None and isinstance(call.func, ast.Attribute):
+            base = call.func.value
+            if not (isinstance(base, ast.Name) and base.id == fresh.group(1)):
+                add(f"its final check must be called on the fresh copy `{fresh.group(1)}`")
+        last_line = [line for line in cell.source.split("\n") if line.strip()][-1]
+        if nbu.HIDDEN[1] not in last_line:
+            add("its hidden tests must come last, so the hidden check gives the cell's value")
+
+
+def lint_notebook(
+    path: Path, assignment: Assignment | None, released: set[str] | None = None, label: str | None = None
+) -> list[Problem]:
+    """Problems of one source notebook against the course's cell conventions and the outline."""
+    rel = label or str(path)
+    problems: list[Problem] = []
+    try:
+        nb = nbu.read(path)
+        nbformat.validate(nb)
+    except Exception as e:
+        return [Problem(rel, f"is not a valid notebook: {e}")]
+    from nbgrader.nbgraderformat import MetadataValidator
+
+    validator = MetadataValidator()
+    if nb.metadata.get("kernelspec", {}).get("name") != "python3":
+        problems.append(Problem(rel, "its kernelspec must be python3"))
+    seen: dict[str, int] = {}
+    by_item: dict[str, float] = {}
+    answers = {nbu.grade_id(c) for c in nb.cells if nbu.is_answer(c)}
+    tested = set()
+    for index, cell in enumerate(nb.cells):
+        gid = nbu.grade_id(cell)
+
+        def add(msg, index=index, gid=gid):
+            problems.append(Problem(rel, msg, index, gid))
+
+        if cell.cell_type == "code" and (cell.get("outputs") or cell.get("execution_count") is not None):
+            add(
+                "has outputs or an execution count; source notebooks are committed without outputs "
+                "(clear them before saving)"
+            )
+        if "nbgrader" not in cell.metadata:
+            if any(d in cell.source for d in nbu.DELIMITERS):
+                add("has nbgrader delimiters but no nbgrader metadata")
+            continue
+        try:
+            validator.validate_cell(cell)
+        except Exception as e:
+            add(f"nbgrader metadata: {getattr(e, 'message', None) or str(e).splitlines()[0]}")
+            continue
+        m = nbu.meta(cell)
+        if not gid:
+            add(
+                "has nbgrader metadata without a grade id; give it one or remove the metadata "
+                "(nbgrader 0.9.6 "
+                "crashes on such cells when it restores deleted cells)"
+            )
+            continue
+        if gid in seen:
+            add(f"grade id {gid!r} is also used by cell {seen[gid]}")
+        seen.setdefault(gid, index)
+        if _AUTO_ID.match(gid or ""):
+            add(
+                f"grade id {gid!r} was generated by the notebook extension; give it a stable name "
+                "(the outline keys points by grade id)"
+            )
+        elif not _GRADE_ID.match(gid or ""):
+            add(f"grade id {gid!r} must be lower case letters, digits and _")
+        if m.get("grade") or m.get("solution"):
+            item = assignment.item_for(gid) if assignment else None
+            if assignment is not None and item is None:
+                add(
+                    f"grade id {gid!r} belongs to no item of the outline "
+                    f"({', '.join(i.id for i in assignment.items)}); "
+                    "prefix it with the item id, e.g. ex4_..."
+                )
+            if item is not None and m.get("grade"):
+                by_item[item.id] = by_item.get(item.id, 0.0) + nbu.points(cell)
+        if nbu.is_test(cell):
+            _lint_test_cell(cell, add)
+            owner = nbu.answer_of(gid)
+            if owner not in answers:
+                add(
+                    f"test id {gid!r} must be named after the answer it tests: <answer id>_test "
+                    f"(answers: {', '.join(sorted(answers)) or 'none'})"
+                )
+            tested.add(owner)
+        elif nbu.HIDDEN[0] in cell.source:
+            add("hidden tests are allowed only in test cells")
+        if nbu.is_answer(cell) and cell.cell_type == "code" and nbu.SOLUTION[0] not in cell.source:
+            add(
+                "an answer cell needs ### BEGIN SOLUTION / ### END SOLUTION around the solution, after a "
+                "benign stub line such as `M = None  # your answer here`"
+            )
+        if cell.cell_type == "code" and meta_solution_region_unbalanced(cell.source):
+            add("has unbalanced BEGIN/END delimiters")
+    try:
+        validator.validate_nb(nb)
+    except Exception as e:
+        problems.append(Problem(rel, f"nbgrader metadata: {e}"))
+    for gid in sorted(answers - tested):
+        problems.append(Problem(rel, f"answer {gid!r} has no test cell named {gid}_test"))
+    if assignment is not None:
+        for item in assignment.items:
+            got = by_item.get(item.id, 0.0)
+            if abs(got - item.points) > 1e-9:
+                problems.append(
+                    Problem(
+                        rel,
+                        f"{item.id} ({item.title}) is worth {item.points:g} points in the "
+                        f"outline, but its graded cells add up to {got:g}",
+                    )
+                )
+    if released:
+        for gid in sorted(released - set(seen)):
+            problems.append(
+                Problem(
+                    rel,
+                    f"grade id {gid!r} is in the current release but not in the source; "
+                    "renaming or removing a released cell loses students' grades for it",
+                )
+            )
+    return problems
+
+
+def meta_solution_region_unbalanced(source: str) -> bool:
+    for begin, end in (nbu.SOLUTION, nbu.HIDDEN, nbu.MARK_SCHEME):
+        depth = 0
+        for line in source.split("\n"):
+            if begin in line:
+                depth += 1
+                if depth > 1:
+                    return True
+            elif end in line:
+                depth -= 1
+                if depth < 0:
+                    return True
+        if depth:
+            return True
+    return False
+
+
+def _released_ids(root: Path, aid: str) -> set[str] | None:
+    path = notebook_path(root, "release", aid)
+    if not path.is_file():
+        return None
+    try:
+        return {nbu.grade_id(c) for c in nbu.read(path).cells if nbu.grade_id(c)}
+    except Exception:
+        return None
+
+
+def lint(
+    root: str | Path,
+    ids: list[str] | None = None,
+    outline: Outline | None = None,
+    check_released: bool = True,
+) -> list[Problem]:
+    root = Path(root)
+    outline = OUTLINE if outline is None else outline
+    problems = []
+    for aid in ids if ids is not None else discover(root):
+        if aid not in outline:
+            problems.append(
+                Problem(
+                    f"source/{aid}",
+                    f"assignment {aid!r} is not in the outline "
+                    f"(course/outline.py); known: {', '.join(outline)}",
+                )
+            )
+            continue
+        released = _released_ids(root, aid) if check_released else None
+        problems += lint_notebook(
+            notebook_path(root, "source", aid), outline[aid], released, label=f"source/{aid}/{aid}.ipynb"
+        )
+    return problems
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Generate and verify
+
+
+def config_file(root: str | Path) -> Path:
+    """The nbgrader config of a course root, or the repository's when the root has none (test fixtures)."""
+    own = Path(root) / CONFIG_NAME
+    return own if own.is_file() else REPO_ROOT / CONFIG_NAME
+
+
+def load_config(root: str | Path, **overrides):
+    from traitlets.config.loader import PyFileConfigLoader
+
+    path = config_file(root)
+    cfg = PyFileConfigLoader(path.name, path=str(path.parent)).load_config()
+    for section, values in overrides.items():
+        for key, value in values.items():
+            cfg[section][key] = value
+    return cfg
+
+
+def generate(root: str | Path, ids: list[str], course_dir: str | Path) -> None:
+    """Run nbgrader's GenerateAssignment (no gradebook) for `ids` from root/source into course_dir/release."""
+    from nbgrader.converters import GenerateAssignment
+    from nbgrader.coursedir import CourseDirectory
+    from nbgrader.utils import capture_log
+
+    course_dir = Path(course_dir)
+    course_dir.mkdir(parents=True, exist_ok=True)
+    link = course_dir / "source"
+    if not link.exists():
+        link.symlink_to(Path(root).resolve() / "source", target_is_directory=True)
+    cfg = load_config(
+        root,
+        CourseDirectory={"root": str(course_dir)},
+        GenerateAssignment={"no_database": True, "force": True},
+        SaveCells={"enabled": False},
+    )
+    for aid in ids:
+        coursedir = CourseDirectory(config=cfg)
+        coursedir.assignment_id = aid
+        app = GenerateAssignment(coursedir=coursedir, config=cfg)
+        result = capture_log(app)
+        if not result["success"]:
+            raise RuntimeError(
+                f"nbgrader could not generate {aid}:\n{result.get('log', '')}\n{result.get('error', '')}"
+            )
+
+
+def _protected_lines(source_nb) -> set[str]:
+    """Lines that exist in the source only inside solutions, hidden tests, mark schemes or manual answers."""
+    inside, outside = set(), set()
+    for cell in source_nb.cells:
+        src = cell.source
+        if nbu.is_manual(cell) and cell.cell_type == "markdown" and nbu.SOLUTION[0] not in src:
+            inside |= set(src.split("\n"))
+            continue
+        rest = src
+        for delims in (nbu.SOLUTION, nbu.HIDDEN, nbu.MARK_SCHEME):
+            ins, outs = nbu.split_regions(rest, delims)
+            inside |= set(ins)
+            rest = "\n".join(outs)
+        outside |= set(rest.split("\n"))
+    norm = {line.strip() for line in inside} - {line.strip() for line in outside}
+    return {line for line in norm if len(line) >= 4 and re.search(r"[A-Za-z0-9]", line)}
+
+
+def verify_release(source_nb, release_nb, label: str) -> list[Problem]:
+    """Problems if the release has outputs, delimiters, or any line of a solution, hidden test or key."""
+    problems = []
+    text_by_cell = []
+    for index, cell in enumerate(release_nb.cells):
+        gid = nbu.grade_id(cell)
+        if cell.cell_type == "code" and (cell.get("outputs") or cell.get("execution_count") is not None):
+            problems.append(Problem(label, "has outputs", index, gid))
+        for d in nbu.DELIMITERS:
+            if d in cell.source:
+                problems.append(Problem(label, f"still contains {d!r}", index, gid))
+        text_by_cell.append({line.strip() for line in cell.source.split("\n")})
+    metadata_text = str(release_nb.metadata)
+    for line in sorted(_protected_lines(source_nb)):
+        for index, lines in enumerate(text_by_cell):
+            if line in lines:
+                problems.append(
+                    Problem(
+                        label,
+                        f"leaks a line of a solution or hidden test: {line[:60]!r}",
+                        index,
+                        nbu.grade_id(release_nb.cells[index]),
+                    )
+                )
+        if line in metadata_text:
+            problems.append(Problem(label, f"leaks a protected line into its metadata: {line[:60]!r}"))
+    return problems
+
+
+def compare_trees(built: Path, committed: Path) -> list[str]:
+    """Relative paths that differ between two release folders (missing on either side or different bytes)."""
+
+    def files(base: Path) -> set[str]:
+        return (
+            {
+                str(p.relative_to(base))
+                for p in base.rglob("*")
+                if p.is_file() and ".ipynb_checkpoints" not in p.parts
+            }
+            if base.is_dir()
+            else set()
+        )
+
+    a, b = files(built), files(committed)
+    diff = sorted((a ^ b))
+    for rel in sorted(a & b):
+        if not filecmp.cmp(built / rel, committed / rel, shallow=False):
+            diff.append(rel)
+    return sorted(diff)
+
+
+def build(
+    root: str | Path = ".",
+    assignment: str | None = None,
+    *,
+    outline: Outline | None = None,
+    check: bool = False,
+    out: Callable[[str], None] = print,
+) -> int:
+    """Lint, generate, verify; write release/ (with check: only compare). 0 ok, 1 problems, 2 bad args."""
+    root = Path(root).resolve()
+    outline = OUTLINE if outline is None else outline
+    present = discover(root)
+    if assignment is not None:
+        if assignment not in present:
+            out(
+                f"error: ASSIGNMENT {assignment!r} has no notebook source/{assignment}/{assignment}.ipynb; "
+                f"present: {', '.join(present) or 'none'}"
+            )
+            return 2
+        ids = [assignment]
+    else:
+        ids = present
+    if not ids:
+        out(f"no assignments in {root / 'source'} yet; nothing to build")
+        return 0
+    problems = lint(root, ids, outline, check_released=not check)
+    if problems:
+        out(f"lint: {len(problems)} problem(s) in source/:")
+        for p in problems:
+            out(f"  {p}")
+        return 1
+    out(f"lint: {len(ids)} source notebook(s) follow the conventions")
+    with tempfile.TemporaryDirectory(prefix="course-build-") as tmp:
+        generate(root, ids, tmp)
+        leaks = []
+        for aid in ids:
+            leaks += verify_release(
+                nbu.read(notebook_path(root, "source", aid)),
+                nbu.read(notebook_path(tmp, "release", aid)),
+                f"release/{aid}",
+            )
+        if leaks:
+            out(f"verify: {len(leaks)} problem(s) in the generated release:")
+            for p in leaks:
+                out(f"  {p}")
+            return 1
+        out("verify: no outputs, no solutions, no hidden tests, no keys in the release")
+        if check:
+            drift = []
+            for aid in ids:
+                drift += [
+                    f"release/{aid}/{rel}"
+                    for rel in compare_trees(Path(tmp) / "release" / aid, root / "release" / aid)
+                ]
+            if assignment is None:
+                stale = [
+                    p.name
+                    for p in (root / "release").glob("[0-9][0-9]_*")
+                    if p.is_dir() and p.name not in ids
+                ]
+                drift += [f"release/{s}/ (no source)" for s in stale]
+            if drift:
+                out("check: release/ differs from a fresh build of source/ (run `make release`):")
+                for d in drift:
+                    out(f"  {d}")
+                return 1
+            out("check: release/ is exactly what the build produces")
+            return 0
+        for aid in ids:
+            dest = root / "release" / aid
+            if dest.exists():
+                shutil.rmtree(dest)
+            shutil.copytree(Path(tmp) / "release" / aid, dest)
+            os.utime(dest)
+        out(f"release: wrote {', '.join(f'release/{a}' for a in ids)}")
+    return 0

@@ -1,0 +1,54 @@
+"""nbgrader plug-ins of the course: feedback without hidden tests, and a late penalty per started day.
+
+Both are named in nbgrader_config.py. A preprocessor must subclass nbgrader's NbGraderPreprocessor (here
+through ClearHiddenTests) or nbgrader skips it without a word.
+"""
+
+from __future__ import annotations
+
+import math
+
+from nbgrader.plugins import LateSubmissionPlugin
+from nbgrader.preprocessors import ClearHiddenTests
+from traitlets import Float, Unicode
+
+from .outline import LATE_PENALTY_PER_DAY
+
+__all__ = ["StripHiddenTests", "LatePenaltyPerDay"]
+
+
+class StripHiddenTests(ClearHiddenTests):
+    """For feedback: drop hidden-test regions from test cells, and the tracebacks of errors in those cells.
+
+    A traceback quotes the lines around the failing one, which can include the hidden test and its key; the
+    student keeps the error's name and message and everything the checks printed.
+    """
+
+    traceback_note = Unicode(
+        "(the details of this error are hidden because this cell contains hidden tests)",
+        help="Shown in place of the traceback of an error in a cell that had hidden tests.",
+    ).tag(config=True)
+
+    def preprocess_cell(self, cell, resources, cell_index):
+        had_hidden = cell.cell_type == "code" and self.begin_test_delimeter in cell.source
+        cell, resources = super().preprocess_cell(cell, resources, cell_index)
+        if had_hidden:
+            for output in cell.get("outputs", []):
+                if output.get("output_type") == "error":
+                    evalue = str(output.get("evalue", ""))[:200]
+                    output["traceback"] = [f"{output.get('ename', 'Error')}: {evalue}", self.traceback_note]
+        return cell, resources
+
+
+class LatePenaltyPerDay(LateSubmissionPlugin):
+    """Penalty = per_day x score for each started day late, at most the score (nbgrader clamps it too)."""
+
+    per_day = Float(LATE_PENALTY_PER_DAY, help="Fraction of the score lost per started day late.").tag(
+        config=True
+    )
+
+    def late_submission_penalty(self, student_id, score, total_seconds_late):
+        if total_seconds_late <= 0:
+            return None
+        days = math.ceil(total_seconds_late / 86400.0)
+        return min(score, score * self.per_day * days)

@@ -1,0 +1,67 @@
+"""nbgrader configuration of the Robot Dynamics course, read by every nbgrader command run at the course root.
+
+Why each setting is here (traps measured with nbgrader 0.9.6, see ../shared/DESIGN.md section 5):
+- the code stub is a comment plus `pass`, so a blank release runs top to bottom without an error (nbgrader's
+  default stub raises NotImplementedError) and still parses inside a function body;
+- deleted test cells are restored only with OverwriteCells.add_missing_cells;
+- a warning on stderr would zero a test cell, so stderr that looks like a warning is dropped before grading;
+- feedback keeps the checks' messages but not the hidden tests, nor the tracebacks that quote them;
+- solutions released after the deadline (`python -m course solutions`) carry neither hidden tests nor mark
+  schemes, so the tests can serve again next term.
+
+Environment overrides (for tests and JupyterHub images): COURSE_CELL_TIMEOUT (seconds per cell),
+NBGRADER_EXCHANGE (the exchange directory).
+"""
+
+import os
+
+from nbconvert.preprocessors import CSSHTMLHeaderPreprocessor
+from nbgrader.preprocessors import (
+    ClearHiddenTests,
+    ClearMarkScheme,
+    ClearOutput,
+    Execute,
+    GetGrades,
+    IncludeHeaderFooter,
+    LockCells,
+)
+
+from course.nbgrader_ext import LatePenaltyPerDay, StripHiddenTests
+from course.outline import COURSE_ID
+
+c = get_config()  # noqa: F821  (nbgrader provides get_config)
+
+c.CourseDirectory.course_id = COURSE_ID
+c.CourseDirectory.root = "."
+
+# A cell that runs longer is interrupted and marked as an error; the rest of the notebook still runs.
+c.Execute.timeout = int(os.environ.get("COURSE_CELL_TIMEOUT", "60"))
+c.Execute.interrupt_on_timeout = True
+c.Execute.startup_timeout = 60
+
+c.ClearSolutions.code_stub = {"python": "# your code here\npass"}
+c.ClearSolutions.text_stub = "_Write your answer here._"
+
+c.OverwriteCells.add_missing_cells = True
+
+c.IgnorePattern.enabled = True
+c.IgnorePattern.pattern = r"\w*Warning\b"
+
+c.GenerateFeedback.preprocessors = [GetGrades, StripHiddenTests, CSSHTMLHeaderPreprocessor]
+
+# Mark schemes sit inside the hand-graded answer cells: === BEGIN MARK SCHEME === ... === END MARK SCHEME ===
+c.ClearMarkScheme.enforce_metadata = False
+c.GenerateSolution.preprocessors = [
+    IncludeHeaderFooter,
+    LockCells,
+    ClearOutput,
+    ClearMarkScheme,
+    ClearHiddenTests,
+    Execute,
+]
+
+c.AssignLatePenalties.plugin_class = LatePenaltyPerDay
+
+c.Exchange.timezone = "UTC"
+if os.environ.get("NBGRADER_EXCHANGE"):
+    c.Exchange.root = os.environ["NBGRADER_EXCHANGE"]

@@ -1,0 +1,59 @@
+"""Every notebook runs headless: the source earns all its points, the blank release runs clean, earns none."""
+
+from __future__ import annotations
+
+import shutil
+
+import nbclient
+import pytest
+from nbgrader.utils import determine_grade
+from nbgrader.validator import Validator
+
+from course import build as bld
+from course import notebooks as nbu
+
+pytestmark = pytest.mark.slow  # runs nbgrader and whole notebooks (still part of make test)
+
+
+@pytest.fixture()
+def copy_of(tmp_path):
+    """The assignment folder (notebook and data files) copied away from the repository."""
+
+    def make(case, step):
+        dest = tmp_path / step / case.aid
+        shutil.copytree(case.root / step / case.aid, dest)
+        return dest / f"{case.aid}.ipynb"
+
+    return make
+
+
+def test_source_notebook_runs_headless_and_passes_all_its_tests(case, copy_of, kernel_env):
+    # nbgrader's Validator through its Python API: `nbgrader validate` exits 0 even when tests fail.
+    validator = Validator(config=bld.load_config(case.root))
+    validator.validate_all = True  # any error or stderr output in any cell fails, not only in test cells
+    results = validator.validate(str(copy_of(case, "source")))
+    assert results == {}, results
+
+
+def test_release_notebook_runs_headless_without_errors_and_earns_nothing(case, copy_of, kernel_env):
+    path = copy_of(case, "release")
+    nb = nbu.read(path)
+    nbclient.NotebookClient(
+        nb,
+        kernel_name="python3",
+        timeout=60,
+        allow_errors=True,
+        resources={"metadata": {"path": str(path.parent)}},
+    ).execute()
+    for index, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        bad = [o for o in cell.outputs if o.output_type == "error" or o.get("name") == "stderr"]
+        assert not bad, f"cell {index} ({nbu.grade_id(cell)}) of the blank release fails: {bad}"
+    graded = [c for c in nb.cells if nbu.meta(c).get("grade")]
+    assert graded
+    for cell in graded:
+        score, max_score = determine_grade(cell)
+        assert score == 0, f"{nbu.grade_id(cell)} earns {score} of {max_score} in the blank release"
+    visible = [o.text for c in nb.cells if nbu.is_test(c) for o in c.outputs if o.get("name") == "stdout"]
+    assert len(visible) == sum(nbu.is_test(c) for c in nb.cells)  # every visible check says something
