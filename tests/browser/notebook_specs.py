@@ -1,0 +1,125 @@
+"""What the student-path browser test types into each notebook with a widget, and what it expects to see.
+
+The student test (test_student_path.py) runs over every notebook with a widget: the fixture assignment
+`00_browser` (tests/browser/fixture/source/00_browser, released into the temporary course by nbgrader) and
+every committed `release/NN_x/NN_x.ipynb` whose code mentions robodyn.widgets. Each needs an entry in SPECS,
+keyed by its assignment id; a widget notebook without one fails the test, naming what to add.
+
+Spec format (a plain dict):
+
+    "04_mass_matrix": {
+        "figures": 3,          # optional: how many images the notebook shows after Run All Cells, the
+                               #   widgets' figures included (None or absent: at least one); every one
+                               #   must have rendered
+        "slider": "theta2",    # the widget slider to drag: the one whose label starts with this name;
+                               #   the figure in the same cell must change, in place
+        "correct": {           # an answer the visible check accepts
+            "cell": "ex3_M",   #   nbgrader grade_id of the answer (solution) cell to type into
+            "code": "M = ...", #   the whole new source of that cell (put in as a paste: no auto-brackets)
+            "check": "ex3_M_test",  # optional: grade_id of its check cell; default the first grade cell
+                                    #   after the answer cell
+            "messages": ["M is a 2 x 2 matrix", "M: 2 of 2 points"],  # fragments of the check's printed text
+            "score": 2.0,      #   what the check cell returns (its Out[n]: the visible check's points)
+        },
+        "wrong": {...},        # the same for an answer the visible check rejects (wrong form: shape, symbols,
+                               #   option), in ANOTHER answer cell; its score is normally 0.0
+    }
+
+Validate (nbgrader's toolbar button) then runs the saved notebook on the server: the "wrong" check cell must
+be listed as failed and the "correct" one must not (answers left blank are listed too; that is expected).
+Visible checks look at the form of an answer, so "wrong" must be wrong in form, not only in value.
+"""
+
+from __future__ import annotations
+
+SPECS: dict[str, dict] = {
+    "00_browser": {
+        "figures": 2,
+        "slider": "theta2",
+        "correct": {
+            "cell": "ex_mass",
+            "code": "M_theta = rd.mass_matrix(arm, [0.0, 1.0])",
+            "messages": ["M_theta is an array of shape (2, 2), as expected.", "M_theta: 2 of 2 points"],
+            "score": 2.0,
+        },
+        "wrong": {
+            "cell": "q1",
+            "code": 'q1 = "e"  # not one of the options',
+            "messages": ['q1 should be one of "a", "b", "c", "d".', "q1: 0 of 1 point"],
+            "score": 0.0,
+        },
+    },
+    "04_mass_matrix": {
+        "figures": 7,
+        "slider": "theta2",
+        "correct": {
+            "cell": "ex3_a2",
+            "code": ("a2_e1 = sp.Matrix([-L1 * sp.sin(theta1) - L2 * sp.sin(theta1 + theta2), "
+                     "L1 * sp.cos(theta1) + L2 * sp.cos(theta1 + theta2)])"),
+            "messages": ["a2_e1 is a 2 x 1 matrix with the expected structure.", "a2_e1: 1 of 1 point"],
+            "score": 1.0,
+        },
+        "wrong": {
+            "cell": "ex5_axes",
+            "code": 'semi_axes = sp.Matrix([I1 + I2 + m1 * L1**2 + m2 * sp.Symbol("d")**2, m2])',
+            "messages": ["semi_axes uses d; it should use only m1, m2, I1, I2, L1, theta2.", "semi_axes: 0 of 1 point"],
+            "score": 0.0,
+        },
+    },
+}
+
+_ANSWER_KEYS = {"cell", "code", "messages", "score", "check"}
+
+
+def cell_index(nb, grade_id: str) -> int:
+    """Index of the cell with this nbgrader grade_id."""
+    for i, cell in enumerate(nb.cells):
+        if cell.metadata.get("nbgrader", {}).get("grade_id") == grade_id:
+            return i
+    raise AssertionError(f"no cell with nbgrader grade_id {grade_id!r} in the notebook")
+
+
+def answer_cells(nb, answer: dict) -> tuple[int, int]:
+    """(answer cell index, check cell index) of a spec's answer; checks that they are what they claim."""
+    ai = cell_index(nb, answer["cell"])
+    meta = nb.cells[ai].metadata.get("nbgrader", {})
+    if nb.cells[ai].cell_type != "code" or not meta.get("solution"):
+        raise AssertionError(f"{answer['cell']!r} is not an answer (nbgrader solution code) cell")
+    if answer.get("check"):
+        ci = cell_index(nb, answer["check"])
+    else:
+        ci = next((i for i in range(ai + 1, len(nb.cells)) if _is_check(nb.cells[i])), None)
+        if ci is None:
+            raise AssertionError(f"no check (nbgrader grade code) cell after answer cell {answer['cell']!r}")
+    if not _is_check(nb.cells[ci]):
+        raise AssertionError(f"{answer.get('check')!r} is not a check (nbgrader grade code) cell")
+    return ai, ci
+
+
+def _is_check(cell) -> bool:
+    meta = cell.metadata.get("nbgrader", {})
+    return cell.cell_type == "code" and bool(meta.get("grade")) and not meta.get("solution")
+
+
+def spec_problems(assignment_id: str, spec: dict | None) -> list[str]:
+    """What is missing or malformed in a spec ([] when it is usable)."""
+    if spec is None:
+        return [f"no spec for {assignment_id!r}: add SPECS[{assignment_id!r}] to "
+                "tests/browser/notebook_specs.py (the format is in its docstring)"]
+    problems = []
+    if not isinstance(spec.get("slider"), str):
+        problems.append("'slider' should be a slider name such as 'theta2'")
+    if spec.get("figures") is not None and not isinstance(spec["figures"], int):
+        problems.append("'figures' should be an int or None")
+    for kind in ("correct", "wrong"):
+        answer = spec.get(kind)
+        if not isinstance(answer, dict):
+            problems.append(f"{kind!r} should be a dict with cell, code, messages, score")
+            continue
+        unknown = set(answer) - _ANSWER_KEYS
+        missing = {"cell", "code", "messages", "score"} - set(answer)
+        if unknown or missing:
+            problems.append(f"{kind!r}: unknown keys {sorted(unknown)}, missing keys {sorted(missing)}")
+    if not problems and spec["correct"]["cell"] == spec["wrong"]["cell"]:
+        problems.append("'correct' and 'wrong' should type into two different answer cells")
+    return [f"SPECS[{assignment_id!r}]: {p}" for p in problems]
