@@ -201,7 +201,8 @@ class OpenChain:
     def __repr__(self):
         joints = "".join(self.joint_types)
         act = ", with actuators" if self.actuators is not None else ""
-        return f"OpenChain({self.name!r}, {self.n} joints {joints}, gravity={tuple(self.gravity)}{act})"
+        gravity = ", ".join(f"{x:g}" for x in self.gravity)
+        return f"OpenChain({self.name!r}, {self.n} joints {joints}, gravity=({gravity}){act})"
 
 
 class _ExpTable:

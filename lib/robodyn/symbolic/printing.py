@@ -66,5 +66,11 @@ def latex(expr, **settings) -> str:
 
 
 def init_printing(**settings) -> None:
-    """sympy.init_printing with :func:`latex` as the LaTeX printer, so notebook output uses dots for rates."""
+    """sympy.init_printing with :func:`latex` as the LaTeX printer, so notebook output uses dots for rates.
+
+    Defaults suit JupyterLab: LaTeX rendered by MathJax (sympy's default renders PNG images, which JupyterLab
+    prefers and which are slow) and plain Python numbers left alone, so a check cell's score stays "1.0".
+    """
+    settings.setdefault("use_latex", "mathjax")
+    settings.setdefault("print_builtin", False)
     sp.init_printing(latex_printer=latex, **settings)
