@@ -78,21 +78,6 @@ import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-__all__ = [
-    "CHECKS",
-    "check_expr",
-    "check_structure",
-    "check_array",
-    "check_function",
-    "check_choice",
-    "check_choices",
-    "check_format",
-    "total",
-    "call_with_timeout",
-    "fresh",
-    "quiz",
-]
-
 #: Names of the helpers that return points; the notebook lint requires every test cell to end in one of them.
 CHECKS = (
     "check_expr",
@@ -104,6 +89,8 @@ CHECKS = (
     "check_format",
     "total",
 )
+
+__all__ = ["CHECKS", *CHECKS, "call_with_timeout", "fresh", "quiz"]
 
 CALL_TIMEOUT_S = 2.0  # one call of a student's function
 BUDGET_S = 10.0  # one whole check; well below nbgrader's per-cell timeout (nbgrader_config.py)
