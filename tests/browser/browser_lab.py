@@ -68,7 +68,9 @@ LAB_SETTINGS = {
     "@jupyterlab/notebook-extension/tracker.jupyterlab-settings": {"windowingMode": "none"},
 }
 
-WIDGET_IMPORT = re.compile(r"\b(robodyn|rd)\.widgets\b|\bfrom\s+robodyn\s+import\s+[^\n]*\bwidgets\b")
+# A notebook "has a widget" when its code builds one of robodyn's slider widgets; robodyn.widgets' plain
+# geometry helpers (arm_geometry, ellipse) draw static figures and need no browser test.
+WIDGET_CALL = re.compile(r"\b(mass_matrix_ellipse|task_space_ellipse)\s*\(")
 
 
 # ----------------------------------------------------------------------------------------- the course copy
@@ -82,9 +84,9 @@ def assignment_ids(root: Path, step: str) -> list[str]:
 
 
 def mentions_widgets(path: Path) -> bool:
-    """Does the notebook's code import or call robodyn.widgets?"""
+    """Does the notebook's code build a robodyn slider widget (mass_matrix_ellipse, task_space_ellipse)?"""
     nb = nbformat.read(path, as_version=4)
-    return any(WIDGET_IMPORT.search(c.source) for c in nb.cells if c.cell_type == "code")
+    return any(WIDGET_CALL.search(c.source) for c in nb.cells if c.cell_type == "code")
 
 
 @dataclass(frozen=True)
@@ -97,7 +99,7 @@ class WidgetNotebook:
 
 
 def widget_notebooks(repo: Path = REPO_ROOT, fixture: Path = FIXTURE_COURSE) -> list[WidgetNotebook]:
-    """The fixture assignments, then every committed release notebook whose code mentions robodyn.widgets."""
+    """The fixture assignments, then every committed release notebook whose code builds a robodyn widget."""
     source = Path(fixture) / "source"
     found = [WidgetNotebook(aid, f"release/{aid}/{aid}.ipynb", source / aid / f"{aid}.ipynb")
              for aid in assignment_ids(fixture, "source")]

@@ -2,7 +2,7 @@
 
 The student test (test_student_path.py) runs over every notebook with a widget: the fixture assignment
 `00_browser` (tests/browser/fixture/source/00_browser, released into the temporary course by nbgrader) and
-every committed `release/NN_x/NN_x.ipynb` whose code mentions robodyn.widgets. Each needs an entry in SPECS,
+every committed `release/NN_x/NN_x.ipynb` whose code builds a robodyn widget. Each needs an entry in SPECS,
 keyed by its assignment id; a widget notebook without one fails the test, naming what to add.
 
 Spec format (a plain dict):

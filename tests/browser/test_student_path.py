@@ -1,6 +1,6 @@
 """A student's path through every notebook with a widget, in JupyterLab in headless Chromium.
 
-For each notebook (the fixture assignment and every release notebook whose code mentions robodyn.widgets;
+For each notebook (the fixture assignment and every release notebook whose code builds a robodyn widget;
 what to type comes from notebook_specs.SPECS), one page does what a student does, step by step, each step
 leaving a screenshot in test-artifacts/browser/<test>/:
 

@@ -55,5 +55,7 @@ def test_release_notebook_runs_headless_without_errors_and_earns_nothing(case, c
     for cell in graded:
         score, max_score = determine_grade(cell)
         assert score == 0, f"{nbu.grade_id(cell)} earns {score} of {max_score} in the blank release"
-    visible = [o.text for c in nb.cells if nbu.is_test(c) for o in c.outputs if o.get("name") == "stdout"]
-    assert len(visible) == sum(nbu.is_test(c) for c in nb.cells)  # every visible check says something
+    # every visible check says something (a print may arrive as several stream outputs, so count cells)
+    silent = [nbu.grade_id(c) for c in nb.cells if nbu.is_test(c)
+              and not "".join(o.text for o in c.outputs if o.get("name") == "stdout").strip()]
+    assert not silent, f"visible checks that print nothing in the blank release: {silent}"
