@@ -78,7 +78,7 @@ def states(n: int, **named) -> tuple[tuple[int, ...], list[np.ndarray]]:
     try:
         batch = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
     except ValueError:
-        shapes = ", ".join(f"{k} {_shape_str(a.shape)}" for k, a in zip(named, arrays))
+        shapes = ", ".join(f"{k} {_shape_str(a.shape)}" for k, a in zip(named, arrays, strict=True))
         raise ValueError(f"batch dimensions do not match: {shapes}") from None
     return batch, [np.broadcast_to(a, batch + (n,)) for a in arrays]
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _checks
-from .spatial import _Ad, _ad, _skew, _trans_inv, check_mass, check_rotational_inertia
+from .spatial import _Ad, _ad, _adjoints, _ExpTable, _skew, _trans_inv, check_mass, check_rotational_inertia
 
 __all__ = ["OpenChain", "Actuators", "DEFAULT_GRAVITY"]
 
@@ -182,11 +182,7 @@ class OpenChain:
     def _link_adjoints(self, theta: np.ndarray):
         """[Ad_{T_{i,i-1}}] for i = 1..n, with the transforms: (B, n, 6, 6), R, p."""
         R, p = self._link_transforms(theta)
-        Adm = np.zeros(R.shape[:-2] + (6, 6))
-        Adm[..., :3, :3] = R
-        Adm[..., 3:, 3:] = R
-        Adm[..., 3:, :3] = _skew(p) @ R
-        return Adm, R, p
+        return _adjoints(R, p)[0], R, p
 
     def with_actuators(self, actuators):
         """A copy of this chain carrying other actuator data (None removes it)."""
@@ -203,50 +199,6 @@ class OpenChain:
         act = ", with actuators" if self.actuators is not None else ""
         gravity = ", ".join(f"{x:g}" for x in self.gravity)
         return f"OpenChain({self.name!r}, {self.n} joints {joints}, gravity=({gravity}){act})"
-
-
-class _ExpTable:
-    """exp([X_i] t_i) for fixed screws X_i (rows of an (n, 6) array), as a product with precomputed bases.
-
-    With phi = |w| t and u = w / |w|: R = I + sin(phi) [u] + (1 - cos(phi)) [u]^2 and
-    p = t v + (1 - cos(phi)) / |w| [u] v + (t - sin(phi) / |w|) [u]^2 v, the exact se(3) exponential for any |w|
-    (MR eq. 3.88 when |w| = 1). A prismatic screw (w = 0) has [u] = 0, so the same formula gives R = I, p = t v.
-    The 4 x 4 matrix is linear in the coefficients (1, sin, 1 - cos, t, (1 - cos)/|w|, t - sin/|w|), so all
-    joints and states are one matrix product with a per-joint (6, 16) basis.
-    """
-
-    def __init__(self, X: np.ndarray):
-        n = X.shape[0]
-        w, v = X[:, :3], X[:, 3:]
-        wn = np.linalg.norm(w, axis=1)
-        rev = wn > _checks.SCREW_TOL
-        self.wn0 = np.where(rev, wn, 0.0)  # phi = 0 for prismatic joints
-        self.wn = np.where(rev, wn, 1.0)
-        U = _skew(w / self.wn[:, None]) * rev[:, None, None]
-        U2 = U @ U
-        basis = np.zeros((n, 6, 4, 4))
-        basis[:, 0, :3, :3] = np.eye(3)
-        basis[:, 0, 3, 3] = 1.0
-        basis[:, 1, :3, :3] = U
-        basis[:, 2, :3, :3] = U2
-        basis[:, 3, :3, 3] = v
-        basis[:, 4, :3, 3] = (U @ v[:, :, None])[..., 0]
-        basis[:, 5, :3, 3] = (U2 @ v[:, :, None])[..., 0]
-        self.basis = basis.reshape(n, 6, 16)
-
-    def __call__(self, t: np.ndarray) -> np.ndarray:
-        """t (B, n) -> exp([X_i] t_i) as (B, n, 4, 4)."""
-        phi = t * self.wn0
-        s = np.sin(phi)
-        coef = np.empty(t.shape + (1, 6))
-        coef[..., 0, 0] = 1.0
-        coef[..., 0, 1] = s
-        omc = coef[..., 0, 2]
-        np.subtract(1.0, np.cos(phi), out=omc)
-        coef[..., 0, 3] = t
-        coef[..., 0, 4] = omc / self.wn
-        coef[..., 0, 5] = t - s / self.wn
-        return (coef @ self.basis).reshape(t.shape + (4, 4))
 
 
 def _check_rigid(T: np.ndarray, name: str) -> None:

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import _checks, _soa
 from .chain import OpenChain
-from .kinematics import _cross, _pose, _wrench_to_space
+from .kinematics import _pose, _wrench_to_space
 from .spatial import _ad
 
 __all__ = ["inverse_dynamics", "rnea_trace", "RneaTrace"]

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _checks
 from .chain import OpenChain
-from .spatial import _skew
+from .spatial import _adjoints, _homogeneous, _skew
 
 __all__ = [
     "link_frames",
@@ -45,33 +45,6 @@ class _Pose(NamedTuple):
     X: np.ndarray  # (B, n, 6, 6)     [Ad_{T_{0i}}], link frame -> base frame, for the links
     Xi: np.ndarray  # (B, n, 6, 6)    [Ad_{T_{0i}^-1}], base frame -> link frame
     S: np.ndarray  # (B, n, 6)        screw axes S_i(theta) = [Ad_{T_{0i}}] A_i in the base frame
-
-
-# [Ad_T] = [[R, 0], [[p] R, R]] and [Ad_T^-1] = [[R^T, 0], [([p] R)^T, R^T]] (since -R^T [p] = ([p] R)^T) are
-# both gathers from the 19 numbers (R, [p] R, 0): one indexing operation each, whatever the batch.
-_AD_GATHER = np.full(36, 18)
-_ADINV_GATHER = np.full(36, 18)
-for _r in range(3):
-    for _c in range(3):
-        for _blk_r, _blk_c in ((0, 0), (3, 3)):
-            _AD_GATHER[6 * (_r + _blk_r) + _c + _blk_c] = 3 * _r + _c
-            _ADINV_GATHER[6 * (_r + _blk_r) + _c + _blk_c] = 3 * _c + _r
-        _AD_GATHER[6 * (_r + 3) + _c] = 9 + 3 * _r + _c
-        _ADINV_GATHER[6 * (_r + 3) + _c] = 9 + 3 * _c + _r
-
-
-_BOTH_GATHER = np.concatenate([_AD_GATHER, _ADINV_GATHER])
-
-
-def _adjoints(R, p):
-    """[Ad_T] and [Ad_T^-1] for T = (R, p), batched: (..., 6, 6) each."""
-    lead = R.shape[:-2]
-    src = np.empty(lead + (19,))
-    src[..., :9] = R.reshape(lead + (9,))
-    np.matmul(_skew(p), R, out=src[..., 9:18].reshape(lead + (3, 3)))
-    src[..., 18] = 0.0
-    both = src[..., _BOTH_GATHER]
-    return both[..., :36].reshape(lead + (6, 6)), both[..., 36:].reshape(lead + (6, 6))
 
 
 def _pose(chain: OpenChain, theta: np.ndarray) -> _Pose:
@@ -113,14 +86,6 @@ def _twists(S: np.ndarray, dtheta: np.ndarray):
 def _flat(chain, theta):
     batch, (theta,) = _checks.states(chain.n, theta=theta)
     return batch, theta.reshape(-1, chain.n)
-
-
-def _homogeneous(R, p):
-    T = np.zeros(R.shape[:-2] + (4, 4))
-    T[..., :3, :3] = R
-    T[..., :3, 3] = p
-    T[..., 3, 3] = 1.0
-    return T
 
 
 def link_frames(chain: OpenChain, theta) -> np.ndarray:

@@ -61,35 +61,55 @@ def unskew(W) -> np.ndarray:
     return np.stack([W[..., 2, 1], W[..., 0, 2], W[..., 1, 0]], axis=-1)
 
 
-def _exp_parts(w: np.ndarray, v: np.ndarray, theta: np.ndarray):
-    """R and p of exp([S] theta) for S = (w, v), exact for any |w| (batched, no checks).
+class _ExpTable:
+    """exp([X_i] t_i) for fixed screws X_i (rows of an (n, 6) array), as a product with precomputed bases.
 
-    With phi = |w| theta and u = w / |w|: R = I + sin(phi) [u] + (1 - cos(phi)) [u]^2 and
-    p = (I theta + (1 - cos(phi)) / |w| [u] + (theta - sin(phi) / |w|) [u]^2) v, which is the closed form of the
-    se(3) matrix exponential (MR eq. 3.88 when |w| = 1); with w = 0 it is R = I, p = v theta.
+    With phi = |w| t and u = w / |w|: R = I + sin(phi) [u] + (1 - cos(phi)) [u]^2 and
+    p = t v + (1 - cos(phi)) / |w| [u] v + (t - sin(phi) / |w|) [u]^2 v, the exact se(3) exponential for any |w|
+    (MR eq. 3.88 when |w| = 1). A prismatic screw (w = 0) has [u] = 0, so the same formula gives R = I, p = t v.
+    The 4 x 4 matrix is linear in the coefficients (1, sin, 1 - cos, t, (1 - cos)/|w|, t - sin/|w|), so all
+    joints and states are one matrix product with a per-joint (6, 16) basis.
     """
-    wn = np.sqrt(np.sum(w * w, axis=-1))
-    rev = wn > _checks.SCREW_TOL
-    safe = np.where(rev, wn, 1.0)
-    u = w / safe[..., None]
-    phi = wn * theta
-    s, c = np.sin(phi), np.cos(phi)
-    U = _skew(u)
-    U2 = U @ U
-    eye = np.eye(3)
-    R = eye + s[..., None, None] * U + (1.0 - c)[..., None, None] * U2
-    a = np.where(rev, (1.0 - c) / safe, 0.0)
-    b = np.where(rev, theta - s / safe, 0.0)
-    Vm = theta[..., None, None] * eye + a[..., None, None] * U + b[..., None, None] * U2
-    p = (Vm @ v[..., None])[..., 0]
-    return R, p
+
+    def __init__(self, X: np.ndarray):
+        n = X.shape[0]
+        w, v = X[:, :3], X[:, 3:]
+        wn = np.linalg.norm(w, axis=1)
+        rev = wn > _checks.SCREW_TOL
+        self.wn0 = np.where(rev, wn, 0.0)  # phi = 0 for prismatic joints
+        self.wn = np.where(rev, wn, 1.0)
+        U = _skew(w / self.wn[:, None]) * rev[:, None, None]
+        U2 = U @ U
+        basis = np.zeros((n, 6, 4, 4))
+        basis[:, 0, :3, :3] = np.eye(3)
+        basis[:, 0, 3, 3] = 1.0
+        basis[:, 1, :3, :3] = U
+        basis[:, 2, :3, :3] = U2
+        basis[:, 3, :3, 3] = v
+        basis[:, 4, :3, 3] = (U @ v[:, :, None])[..., 0]
+        basis[:, 5, :3, 3] = (U2 @ v[:, :, None])[..., 0]
+        self.basis = basis.reshape(n, 6, 16)
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        """t (B, n) -> exp([X_i] t_i) as (B, n, 4, 4)."""
+        phi = t * self.wn0
+        s = np.sin(phi)
+        coef = np.empty(t.shape + (1, 6))
+        coef[..., 0, 0] = 1.0
+        coef[..., 0, 1] = s
+        omc = coef[..., 0, 2]
+        np.subtract(1.0, np.cos(phi), out=omc)
+        coef[..., 0, 3] = t
+        coef[..., 0, 4] = omc / self.wn
+        coef[..., 0, 5] = t - s / self.wn
+        return (coef @ self.basis).reshape(t.shape + (4, 4))
 
 
 def exp3(w_theta) -> np.ndarray:
     """exp([w theta]) in SO(3) by Rodrigues' formula (MR eq. 3.51); input is the 3-vector w theta."""
     wt = _checks.trailing("w_theta", w_theta, (3,))
-    R, _ = _exp_parts(wt, np.zeros_like(wt), np.ones(wt.shape[:-1]))
-    return R
+    S = np.concatenate([wt, np.zeros_like(wt)], axis=-1)
+    return exp6(S)[..., :3, :3]
 
 
 def exp6(S, theta=1.0) -> np.ndarray:
@@ -101,10 +121,9 @@ def exp6(S, theta=1.0) -> np.ndarray:
     S = _checks.trailing("S", S, (6,), "a screw axis [w; v]")
     theta = _checks.finite("theta", _checks.as_array("theta", theta))
     batch = np.broadcast_shapes(S.shape[:-1], theta.shape)
-    S = np.broadcast_to(S, batch + (6,))
-    theta = np.broadcast_to(theta, batch)
-    R, p = _exp_parts(S[..., :3], S[..., 3:], theta)
-    return _homogeneous(R, p)
+    S = np.broadcast_to(S, batch + (6,)).reshape(-1, 6)
+    theta = np.broadcast_to(theta, batch).reshape(1, -1)
+    return _ExpTable(S)(theta).reshape(batch + (4, 4))
 
 
 def _homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -139,6 +158,33 @@ def _Ad(T: np.ndarray) -> np.ndarray:
     out[..., 3:, 3:] = R
     out[..., 3:, :3] = _skew(T[..., :3, 3]) @ R
     return out
+
+
+# [Ad_T] = [[R, 0], [[p] R, R]] and [Ad_T^-1] = [[R^T, 0], [([p] R)^T, R^T]] (since -R^T [p] = ([p] R)^T) are
+# both gathers from the 19 numbers (R, [p] R, 0): one indexing operation each, whatever the batch.
+_AD_GATHER = np.full(36, 18)
+_ADINV_GATHER = np.full(36, 18)
+for _r in range(3):
+    for _c in range(3):
+        for _blk_r, _blk_c in ((0, 0), (3, 3)):
+            _AD_GATHER[6 * (_r + _blk_r) + _c + _blk_c] = 3 * _r + _c
+            _ADINV_GATHER[6 * (_r + _blk_r) + _c + _blk_c] = 3 * _c + _r
+        _AD_GATHER[6 * (_r + 3) + _c] = 9 + 3 * _r + _c
+        _ADINV_GATHER[6 * (_r + 3) + _c] = 9 + 3 * _c + _r
+
+
+_BOTH_GATHER = np.concatenate([_AD_GATHER, _ADINV_GATHER])
+
+
+def _adjoints(R, p):
+    """[Ad_T] and [Ad_T^-1] for T = (R, p), batched: (..., 6, 6) each."""
+    lead = R.shape[:-2]
+    src = np.empty(lead + (19,))
+    src[..., :9] = R.reshape(lead + (9,))
+    np.matmul(_skew(p), R, out=src[..., 9:18].reshape(lead + (3, 3)))
+    src[..., 18] = 0.0
+    both = src[..., _BOTH_GATHER]
+    return both[..., :36].reshape(lead + (6, 6)), both[..., 36:].reshape(lead + (6, 6))
 
 
 def ad(V) -> np.ndarray:

@@ -249,14 +249,7 @@ def velocity_product_terms(c, q, dq=None) -> TermTable:
     >>> [(t.row, t.kind, t.factor) for t in table]
     [(0, 'Coriolis', dtheta1*dtheta2), (1, 'centripetal', dtheta1**2)]
     """
-    co = _core.resolve(q, dq)
-    c = _core.column("c", c, co.n)
-    co.check_uses("c", c, allow_accelerations=False)
-    cp = co.plain(c)
-    table = TermTable()
-    for i in range(co.n):
-        table.extend(_classify(cp[i], co, i, allow_accelerations=False))
-    return table
+    return _term_table("c", c, _core.resolve(q, dq), allow_accelerations=False)
 
 
 def classify_terms(tau, q, dq=None, ddq=None) -> TermTable:
@@ -293,11 +286,15 @@ def classify_terms(tau, q, dq=None, ddq=None) -> TermTable:
     >>> kinds[1]
     {'centripetal': -dtheta1**2*m2*theta2}
     """
-    co = _core.resolve(q, dq, ddq)
-    tau = _core.column("tau", tau, co.n)
-    co.check_uses("tau", tau, allow_accelerations=True)
-    taup = co.plain(tau)
+    return _term_table("tau", tau, _core.resolve(q, dq, ddq), allow_accelerations=True)
+
+
+def _term_table(name, exprs, co, allow_accelerations: bool) -> TermTable:
+    """The classified terms of each row of the column `exprs` (checked as the argument `name`)."""
+    exprs = _core.column(name, exprs, co.n)
+    co.check_uses(name, exprs, allow_accelerations=allow_accelerations)
+    plain = co.plain(exprs)
     table = TermTable()
     for i in range(co.n):
-        table.extend(_classify(taup[i], co, i, allow_accelerations=True))
+        table.extend(_classify(plain[i], co, i, allow_accelerations=allow_accelerations))
     return table
