@@ -10,23 +10,30 @@ Why each setting is here (traps measured with nbgrader 0.9.6, see ../shared/DESI
   schemes, so the tests can serve again next term.
 
 Environment overrides (for tests and JupyterHub images): COURSE_CELL_TIMEOUT (seconds per cell),
-NBGRADER_EXCHANGE (the exchange directory).
+COURSE_SUBMISSION_TIMEOUT (seconds per submission), COURSE_SANDBOX (off | require), NBGRADER_EXCHANGE (the
+exchange directory).
 """
 
 import os
 
-from nbconvert.preprocessors import CSSHTMLHeaderPreprocessor
+from nbconvert.preprocessors import ClearMetadataPreprocessor, CSSHTMLHeaderPreprocessor
 from nbgrader.preprocessors import (
+    AssignLatePenalties,
+    CheckCellMetadata,
     ClearHiddenTests,
     ClearMarkScheme,
     ClearOutput,
     Execute,
     GetGrades,
+    IgnorePattern,
     IncludeHeaderFooter,
+    LimitOutput,
     LockCells,
+    SaveAutoGrades,
 )
 
 from course.nbgrader_ext import LatePenaltyPerDay, StripHiddenTests
+from course.trusted import TrustedExecute
 from course.outline import COURSE_ID
 
 c = get_config()  # noqa: F821  (nbgrader provides get_config)
@@ -38,6 +45,20 @@ c.CourseDirectory.root = "."
 c.Execute.timeout = int(os.environ.get("COURSE_CELL_TIMEOUT", "60"))
 c.Execute.interrupt_on_timeout = True
 c.Execute.startup_timeout = 60
+
+# Autograde: the student's kernel runs sandboxed and only hands out answers; hidden tests, keys and scores
+# stay in the trusted scorer (course/trusted.py). The rest of nbgrader's list is unchanged.
+c.Autograde.autograde_preprocessors = [
+    TrustedExecute,
+    IgnorePattern,
+    ClearMetadataPreprocessor,
+    LimitOutput,
+    SaveAutoGrades,
+    AssignLatePenalties,
+    CheckCellMetadata,
+]
+c.TrustedExecute.timeout = c.Execute.timeout
+c.TrustedExecute.submission_timeout = int(os.environ.get("COURSE_SUBMISSION_TIMEOUT", "900"))
 
 c.ClearSolutions.code_stub = {"python": "# your code here\npass"}
 c.ClearSolutions.text_stub = "_Write your answer here._"

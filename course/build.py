@@ -24,6 +24,7 @@ from typing import Callable
 import nbformat
 
 from . import checks
+from . import hidden as hid
 from . import notebooks as nbu
 from .outline import OUTLINE, Assignment, Outline
 
@@ -32,9 +33,6 @@ CONFIG_NAME = "nbgrader_config.py"
 
 _GRADE_ID = re.compile(r"^[a-z][a-z0-9_]*$")
 _AUTO_ID = re.compile(r"^cell-[0-9a-f]{8,}$")  # what the create-assignment extension invents; not stable
-_FRESH = re.compile(
-    r"^\s*(\w+)\s*=\s*(importlib\.reload\(\s*course\.checks\s*\)|course\.checks\.fresh\(\s*\))", re.M
-)
 
 
 @dataclass(frozen=True)
@@ -110,7 +108,7 @@ def _points_of(call: ast.Call) -> float | None:
     return None
 
 
-def _lint_test_cell(cell, add) -> None:
+def _lint_test_cell(cell, add, answer_names: set[str], function_names: set[str]) -> None:
     m = nbu.meta(cell)
     if not m.get("locked"):
         add("a test cell must be locked (nbgrader restores only locked cells a student edits)")
@@ -133,17 +131,11 @@ def _lint_test_cell(cell, add) -> None:
         )
     else:
         body = "\n".join(hidden)
-        fresh = _FRESH.search(body)
-        _, call = final_check(cell.source)
-        if fresh is None:
-            add(
-                "its hidden tests must take a fresh copy of the checks first: "
-                "`ck = importlib.reload(course.checks)`"
-            )
-        elif call is not None and isinstance(call.func, ast.Attribute):
-            base = call.func.value
-            if not (isinstance(base, ast.Name) and base.id == fresh.group(1)):
-                add(f"its final check must be called on the fresh copy `{fresh.group(1)}`")
+        complaint, _ = final_check(body)
+        if complaint:
+            add(f"its hidden tests {complaint}")
+        for problem in hid.contract_problems(body, answer_names, function_names):
+            add(problem)
         last_line = [line for line in cell.source.split("\n") if line.strip()][-1]
         if nbu.HIDDEN[1] not in last_line:
             add("its hidden tests must come last, so the hidden check gives the cell's value")
@@ -169,6 +161,7 @@ def lint_notebook(
     by_item: dict[str, float] = {}
     answers = {nbu.grade_id(c) for c in nb.cells if nbu.is_answer(c)}
     tested = set()
+    names_by_item, function_names = _answer_names(nb, assignment)
     for index, cell in enumerate(nb.cells):
         gid = nbu.grade_id(cell)
 
@@ -218,7 +211,7 @@ def lint_notebook(
             if item is not None and m.get("grade"):
                 by_item[item.id] = by_item.get(item.id, 0.0) + nbu.points(cell)
         if nbu.is_test(cell):
-            _lint_test_cell(cell, add)
+            _lint_test_cell(cell, add, names_by_item.get(_item_key(gid, assignment), set()), function_names)
             owner = nbu.answer_of(gid)
             if owner not in answers:
                 add(
@@ -262,6 +255,27 @@ def lint_notebook(
                 )
             )
     return problems
+
+
+def _item_key(gid: str | None, assignment: Assignment | None) -> str:
+    item = assignment.item_for(gid) if assignment is not None and gid else None
+    return item.id if item is not None else (gid or "").split("_")[0]
+
+
+def _answer_names(nb, assignment: Assignment | None) -> tuple[dict[str, set[str]], set[str]]:
+    """Outline item -> the names its answer cells define; and the names defined as functions."""
+    by_item: dict[str, set[str]] = {}
+    functions: set[str] = set()
+    for cell in nb.cells:
+        if nbu.is_answer(cell) and cell.cell_type == "code":
+            code = "\n".join(
+                line for line in cell.source.split("\n") if not any(d in line for d in nbu.SOLUTION)
+            )
+            by_item.setdefault(_item_key(nbu.grade_id(cell), assignment), set()).update(
+                hid.top_level_bindings(code)
+            )
+            functions |= hid.function_answers(code)
+    return by_item, functions
 
 
 def meta_solution_region_unbalanced(source: str) -> bool:

@@ -18,14 +18,10 @@ autograde raise, and anything written to stderr gives ZERO. So every `check_*` f
 
 Visible checks (`check_format`, `check_structure`) look at the form of an answer; hidden checks
 (`check_expr`, `check_array`, `check_function`, `check_choice`, `check_choices`) compare with a key that the
-hidden test computes. Hidden tests must not trust objects a student could have replaced, so they take a fresh
-copy of this module first:
-
-    ### BEGIN HIDDEN TESTS
-    import importlib, course.checks
-    ck = importlib.reload(course.checks)
-    ...
-    ### END HIDDEN TESTS
+hidden test computes. Hidden tests never run in the student's kernel: the grader runs them in a trusted scorer
+(course/scorer.py) where `ck` is this module and the answers arrive as data (course/wire.py); an answer that
+could not be read arrives as a `wire.Unreadable`, and every check scores it 0 with its reason. A function
+answer arrives as a handle that `call_with_timeout` calls back through the student's kernel.
 
 Examples (doctested in tests/course/test_checks.py):
 
@@ -60,14 +56,12 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import importlib
 import inspect
 import io
 import math
 import os
 import re
 import signal
-import sys
 import threading
 import time
 import warnings
@@ -77,6 +71,8 @@ from typing import Any, Callable, Iterable
 import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
+
+from .wire import Opaque, Unreadable
 
 #: Names of the helpers that return points; the notebook lint requires every test cell to end in one of them.
 CHECKS = (
@@ -90,7 +86,7 @@ CHECKS = (
     "total",
 )
 
-__all__ = ["CHECKS", *CHECKS, "call_with_timeout", "fresh", "quiz"]
+__all__ = ["CHECKS", *CHECKS, "call_with_timeout", "quiz"]
 
 CALL_TIMEOUT_S = 2.0  # one call of a student's function
 BUDGET_S = 10.0  # one whole check; well below nbgrader's per-cell timeout (nbgrader_config.py)
@@ -116,6 +112,21 @@ def _refuse_exit(*args, **kwargs):
     raise _ExitRefusedError("os._exit and os.abort are not allowed inside a checked function")
 
 
+class StudentError(Exception):
+    """An exception raised in the student's kernel, known by its name only."""
+
+    def __init__(self, ename: str):
+        super().__init__(ename)
+        self.ename = ename
+
+
+class _Unreturnable:
+    """A result of a student's function that could not be sent to the grader."""
+
+    def __init__(self, why: str):
+        self.why = why
+
+
 @dataclass(frozen=True)
 class Call:
     """Outcome of `call_with_timeout`: status "ok", "error" or "timeout"; value: the result or exception."""
@@ -135,6 +146,18 @@ def call_with_timeout(f: Callable, *args, timeout: float = CALL_TIMEOUT_S, **kwa
     >>> call_with_timeout(lambda: 1 / 0).status
     'error'
     """
+    remote = getattr(f, "call", None) if type(f).__name__ == "RemoteFunction" else None
+    if remote is not None:  # a student's function in the kernel: the grader enforces the time limit there
+        status, value, printed = remote(args, timeout)
+        if status == "error":
+            value = StudentError(str(value))
+        elif status == "dead":
+            status, value = "error", StudentError("an error that stopped the notebook's kernel")
+        elif status == "bad":
+            status, value = "ok", _Unreturnable(str(value or ""))
+        elif status != "ok":
+            status, value = "timeout", None
+        return Call(status, value, "(printed)" if printed else "")
     sink = io.StringIO()
     saved = os._exit, os.abort
     os._exit = os.abort = _refuse_exit
@@ -273,6 +296,10 @@ def _graded(visible: bool = False):
                 fb.emit(0.0, 0.0)
                 return 0.0
             started = time.monotonic()
+            if args and isinstance(args[0], Unreadable):
+                fb.say(args[0].reason)
+                fb.emit(0.0, pts, VISIBLE_NOTE if visible else "")
+                return 0.0
             try:
                 with _quiet():
                     fraction = body(*args, fb=fb, started=started, **kwargs)
@@ -308,7 +335,7 @@ class _AnswerError(Exception):
 
 
 def _kind(x) -> str:
-    return type(x).__name__
+    return x.type_name if isinstance(x, Opaque) else type(x).__name__
 
 
 def _to_matrix(answer, name: str) -> tuple[sp.Matrix, bool]:
@@ -794,8 +821,10 @@ def _same(got, want, rtol, atol) -> tuple[bool, str | None]:
         if not isinstance(got, (bool, np.bool_)):
             return False, f"returned a {_kind(got)}; it should return True or False"
         return bool(got) == bool(want), None
+    if isinstance(got, _Unreturnable):
+        return False, "returned something the grader could not read" + (f" ({got.why})" if got.why else "")
     if isinstance(want, str):
-        return (got == want if isinstance(got, str) else False), None
+        return (got == want if type(got) is str else False), None
     try:
         w = np.asarray(want, dtype=float)
     except (TypeError, ValueError):
@@ -819,17 +848,31 @@ def _same(got, want, rtol, atol) -> tuple[bool, str | None]:
 
 @_graded()
 def check_function(
-    answer, reference, inputs, *, fb, started, rtol=RTOL, atol=ATOL, timeout=CALL_TIMEOUT_S, budget=BUDGET_S
+    answer,
+    reference,
+    inputs,
+    *,
+    fb,
+    started,
+    rtol=RTOL,
+    atol=ATOL,
+    timeout=CALL_TIMEOUT_S,
+    budget=BUDGET_S,
+    balanced=False,
 ):
     """Points for a function that agrees with `reference` on `inputs`: the fraction of inputs it gets right.
 
     check_function(answer, reference, inputs, *, points, name="your function", rtol=1e-6, atol=1e-9,
-                   timeout=2.0, budget=10.0) -> float
+                   timeout=2.0, budget=10.0, balanced=False) -> float
 
     `inputs` is a list of argument tuples (a non-tuple is one argument). Results are compared as truth values
     when the reference returns a bool (the answer must return True/False), as numbers or arrays within the
     tolerances otherwise. Each call runs under `timeout` seconds; once `budget` seconds are spent (or one call
     times out) the remaining inputs count as wrong. Exceptions from the student's function count as wrong.
+    With `balanced` (a reference returning True/False), the score is the smaller of the fractions right on the
+    inputs where the reference says True and where it says False, so a constant answer earns nothing.
+    The inputs are chosen before the key is known and every one is tried: a student's function sees its
+    inputs, so they must not reveal the key.
     """
     name = fb.name
     if answer is None:
@@ -852,6 +895,7 @@ def check_function(
     except ValueError:  # no signature available (some builtins); just call it
         pass
     right, errors, complaints, untried, printed = 0, {}, {}, 0, False
+    groups: dict[bool, list[int]] = {True: [0, 0], False: [0, 0]}  # key truth -> [right, usable]
     deadline = started + min(budget, BUDGET_S)
     timed_out = False
     usable = 0
@@ -860,6 +904,8 @@ def check_function(
         if not want.ok:  # a broken key is the instructor's problem, not the student's
             continue
         usable += 1
+        group = groups[bool(want.value)] if isinstance(want.value, (bool, np.bool_)) else groups[True]
+        group[1] += 1
         left = deadline - time.monotonic()
         if timed_out or left <= 0:
             untried += 1
@@ -871,7 +917,7 @@ def check_function(
             untried += 1
             continue
         if got.status == "error":
-            ename = type(got.value).__name__
+            ename = getattr(got.value, "ename", None) or type(got.value).__name__
             if isinstance(got.value, _ExitRefusedError):
                 ename = "an error: it tried to stop Python (os._exit), which would end the notebook,"
             errors[ename] = errors.get(ename, 0) + 1
@@ -880,6 +926,7 @@ def check_function(
         if complaint:
             complaints[complaint] = complaints.get(complaint, 0) + 1
         right += same
+        group[0] += same
     if usable == 0:
         raise RuntimeError("the reference function failed on every input")
     if timed_out:
@@ -899,6 +946,9 @@ def check_function(
         fb.say(f"{name} gives the expected result for {right} of {usable} test inputs.")
     if printed:
         fb.say(f"(what {name} printed while being tested is not shown)")
+    if balanced:
+        fractions = [r / n for r, n in groups.values() if n]
+        return min(fractions)
     return right / usable
 
 
@@ -1191,15 +1241,6 @@ def total(*scores, points=None, name=None) -> float:
     if name:
         print(f"{name}: {_num(earned)} of {_num(pts)} point{'s' if pts != 1 else ''}")
     return earned
-
-
-def fresh():
-    """This module re-executed from its file, so a student's patches of the imported one do not count.
-
-    Hidden tests may write `ck = course.checks.fresh()`; the lint also accepts the plainer
-    `ck = importlib.reload(course.checks)`, which does the same thing.
-    """
-    return importlib.reload(sys.modules[__name__])
 
 
 def quiz(question: str, options: dict, *, multiple: bool = False):

@@ -39,13 +39,12 @@ from typing import Callable
 
 from . import build as bld
 from . import notebooks as nbu
-from . import tamper
+from . import sandbox, tamper
 from .outline import OUTLINE, Outline
 
 GRADING_DIR = "grading"  # our own outputs under the course root (git-ignored): originals, grades.csv
 DEFAULT_NAME_PATTERN = r"^(?P<student>[^/_]+)[/_]"  # "alice/x.ipynb" or "alice_123_x.ipynb" (Moodle, Canvas)
 _STUDENT_OK = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
-KILLED_NOTE = "This cell stopped the Python kernel while the notebook was graded, so the grader skipped it."
 
 
 @dataclass
@@ -59,6 +58,7 @@ class Result:
     needs_manual: bool = False
     notes: list[str] = field(default_factory=list)
     findings: list[tamper.Finding] = field(default_factory=list)
+    unsandboxed: bool = False
 
     @property
     def marks(self) -> str:
@@ -67,7 +67,7 @@ class Result:
             m += "!"
         if self.status == "failed":
             m += "X"
-        if self.findings:
+        if self.findings or self.unsandboxed:
             m += "?"
         if self.late_penalty:
             m += "L"
@@ -118,8 +118,8 @@ class Report:
         fmt = "  ".join(f"{{:{'<' if i == 0 else '>'}{w}}}" for i, w in enumerate(widths))
         lines = [fmt.format(*head), fmt.format(*("-" * w for w in widths))] + [fmt.format(*r) for r in rows]
         lines.append(
-            "marks: ! kernel died, graded without the cell that killed it; X could not be graded; "
-            "? review for tampering; L late penalty applied; m needs manual grading"
+            "marks: ! kernel died or hung, graded without the cell that did it; X could not be graded; "
+            "? review (tamper scan, or graded without a sandbox); L late penalty applied; m needs manual grading"
         )
         details = []
         for (s, a), r in sorted(self.results.items()):
@@ -296,7 +296,7 @@ def collect_exchange(root: Path, ids: list[str], out: Callable, env: dict | None
 
 
 # ------------------------------------------------------------------------------------------------------------
-# Repairs, scans, salvage
+# Repairs and scans
 
 
 def _backup(root: Path, student: str, aid: str) -> Path:
@@ -307,10 +307,18 @@ def _backup(root: Path, student: str, aid: str) -> Path:
     return dest
 
 
-def repair(root: Path, aid: str, student: str) -> list[str]:
-    """Fix what makes nbgrader skip a submission or abort the batch; notes say what changed."""
-    from nbgrader.nbgraderformat import MetadataValidator
+MAX_NOTEBOOK_BYTES = 50 * 2**20
 
+
+def repair(root: Path, aid: str, student: str) -> list[str]:
+    """Rewrite a submission as a clean notebook nbgrader cannot trip over; notes say what changed.
+
+    Whatever the file holds (any JSON, any metadata, deleted or duplicated cells), the notebook written is
+    valid nbformat 4 with nbgrader metadata only on the cells the gradebook knows, taken from the source
+    notebook (never from the submission), one copy each (the last), and every graded or locked cell present
+    (deleted ones restored: locked cells as they are, answers as unanswered stubs). The original is kept under
+    grading/originals/.
+    """
     folder = root / "submitted" / student / aid
     notes = []
     expected = folder / f"{aid}.ipynb"
@@ -329,63 +337,144 @@ def repair(root: Path, aid: str, student: str) -> list[str]:
                 f"{', '.join(p.name for p in notebooks_here)}"
             )
             return notes
+    if expected.stat().st_size > MAX_NOTEBOOK_BYTES:
+        notes.append(f"{expected.name} is larger than {MAX_NOTEBOOK_BYTES >> 20} MB; not graded")
+        return notes
     try:
-        raw = json.loads(expected.read_text(encoding="utf-8"))
-        nb = nbu.read(expected)
+        raw = json.loads(expected.read_bytes())
     except Exception as e:
         notes.append(f"{expected.name} is not a readable notebook ({type(e).__name__}: {str(e)[:80]})")
         return notes
-    validator = MetadataValidator()
-    known = set(_gradebook_sources(root, aid))
-    fixed_version = stripped = 0
-    last = {}
-    for index, cell in enumerate(nb.cells):
-        m = cell.get("metadata", {}).get("nbgrader")
-        if isinstance(m, dict) and m.get("grade_id"):
-            last[m["grade_id"]] = index
-    duplicates = sorted(
-        {
-            nbu.grade_id(c)
-            for i, c in enumerate(nb.cells)
-            if nbu.grade_id(c) and last.get(nbu.grade_id(c)) != i
-        }
-    )
-    for index, cell in enumerate(nb.cells):
-        m = cell.get("metadata", {}).get("nbgrader")
-        if m is None:
+    source_nb = nbu.read(bld.notebook_path(root, "source", aid))
+    nb, changes = canonical(raw, source_nb)
+    _backup(root, student, aid)
+    nbu.write(nb, expected)
+    return notes + changes
+
+
+def _text(source) -> str:
+    if isinstance(source, str):
+        return source
+    if isinstance(source, list):
+        return "".join(x for x in source if isinstance(x, str))
+    return ""
+
+
+def _norm(text: str) -> str:
+    return "\n".join(line.rstrip() for line in text.strip().split("\n"))
+
+
+def _match_by_content(picked: list, source_nb, trusted: dict, order: list[str]) -> list[str]:
+    """Give cells whose metadata was lost their grade ids back: locked cells by their (release) text, an
+    answer by being the last unclaimed cell of its kind before its first test cell."""
+    present = {item[2] for item in picked if item[2]}
+    matched = []
+    for gid in order:
+        src = trusted[gid]
+        if gid in present or not nbu.meta(src).get("locked"):
             continue
-        # nbgrader 0.9.6 with add_missing_cells crashes on nbgrader metadata without a grade id, which is
-        # what its own DeduplicateIds and OverwriteCells leave of a copied cell or an unknown id
-        # (nbgrader#1083): remove such metadata entirely, keeping the last copy as nbgrader itself would.
-        if (
-            not isinstance(m, dict)
-            or not m.get("grade_id")
-            or m["grade_id"] not in known
-            or last.get(m["grade_id"]) != index
-        ):
-            del cell.metadata["nbgrader"]
-            stripped += 1
+        text = _norm(nbu.without(src.source, nbu.HIDDEN) if nbu.is_test(src) else src.source)
+        for item in picked:
+            if item[2] is None and item[0] == src.cell_type and _norm(item[1]) == text:
+                item[2] = gid
+                present.add(gid)
+                matched.append(gid)
+                break
+    for gid, tests in nbu.tests_by_answer(source_nb).items():
+        if gid in present or not tests:
             continue
-        if m.get("schema_version") != 3:
+        at = next((i for i, item in enumerate(picked) if item[2] in tests), None)
+        if at is None:
+            continue
+        for item in reversed(picked[:at]):
+            if item[2] is not None and item[2] not in tests:
+                break  # an answer sits between its test and the cell before it
+            if item[2] is None and item[0] == trusted[gid].cell_type:
+                item[2] = gid
+                present.add(gid)
+                matched.append(gid)
+                break
+    return matched
+
+
+def canonical(raw, source_nb):
+    """(clean notebook, notes) from any JSON a student handed in; see `repair`."""
+    from nbformat import v4
+
+    notes: list[str] = []
+    trusted = {nbu.grade_id(c): c for c in source_nb.cells if nbu.grade_id(c)}
+    order = [nbu.grade_id(c) for c in source_nb.cells if nbu.grade_id(c)]
+    cells_in = raw.get("cells") if isinstance(raw, dict) else None
+    if not isinstance(cells_in, list):
+        notes.append("the file holds no notebook cells; it was graded as an empty notebook")
+        cells_in = []
+    picked = []  # [cell_type, source, grade id or None, had nbgrader metadata]
+    skipped = 0
+    for c in cells_in:
+        kind = c.get("cell_type") if isinstance(c, dict) else None
+        if kind not in ("code", "markdown", "raw"):
+            skipped += 1
+            continue
+        meta = c.get("metadata") if isinstance(c.get("metadata"), dict) else {}
+        m = meta.get("nbgrader")
+        gid = m.get("grade_id") if isinstance(m, dict) and isinstance(m.get("grade_id"), str) else None
+        picked.append([kind, _text(c.get("source")), gid if gid in trusted else None, m is not None])
+    if skipped:
+        notes.append(f"skipped {skipped} entr{'y' if skipped == 1 else 'ies'} that are not notebook cells")
+    stripped = sum(1 for item in picked if item[3] and not item[2])
+    last = {item[2]: i for i, item in enumerate(picked) if item[2]}
+    duplicates = sorted({item[2] for i, item in enumerate(picked) if item[2] and last[item[2]] != i})
+    for i, item in enumerate(picked):
+        if item[2] and last[item[2]] != i:
+            item[2] = None
+    matched = _match_by_content(picked, source_nb, trusted, order)
+    if matched:
+        notes.append(f"recognised cell(s) {', '.join(matched)} by their content (their metadata was missing)")
+    present = {item[2] for item in picked if item[2]}
+    restored = [gid for gid in order if gid not in present and (nbu.meta(trusted[gid]).get("locked")
+                                                             or nbu.meta(trusted[gid]).get("grade")
+                                                             or nbu.meta(trusted[gid]).get("solution"))]
+    for gid in restored:
+        prev = order.index(gid)
+        at = 0
+        for before in reversed(order[:prev]):
+            hits = [i for i, item in enumerate(picked) if item[2] == before]
+            if hits:
+                at = hits[0] + 1
+                break
+        src = trusted[gid]
+        text = src.source
+        if nbu.meta(src).get("solution") and not nbu.meta(src).get("locked"):
+            text = nbu.without(text, nbu.SOLUTION) if src.cell_type == "code" else ""
+        picked.insert(at, [src.cell_type, text, gid, True])
+    cells = []
+    for kind, text, gid, _ in picked:
+        if gid:
+            src = trusted[gid]
+            if kind != src.cell_type:
+                notes.append(f"cell {gid} was changed into a {kind} cell; graded as a {src.cell_type} cell")
+                kind = src.cell_type
+            if nbu.meta(src).get("locked"):
+                text = src.source
+        make = {"code": v4.new_code_cell, "markdown": v4.new_markdown_cell, "raw": v4.new_raw_cell}[kind]
+        cell = make(source=text)
+        if gid:
+            m = {k: v for k, v in nbu.meta(trusted[gid]).items() if k != "checksum"}
             m["schema_version"] = 3
-            fixed_version += 1
-        try:
-            validator.validate_cell(cell)
-        except Exception:
-            del cell.metadata["nbgrader"]
-            stripped += 1
-    if fixed_version or stripped or raw.get("nbformat") != 4:
-        _backup(root, student, aid)
-        nbu.write(nb, expected)
-        if duplicates:
-            notes.append(f"cell(s) {', '.join(duplicates)} appear more than once; the last copy was graded")
-        if fixed_version:
-            notes.append(f"set the nbgrader schema version of {fixed_version} cell(s) back to 3")
-        if stripped > len(duplicates):
-            notes.append(
-                f"removed unknown or broken nbgrader metadata from {stripped - len(duplicates)} cell(s)"
-            )
-    return notes
+            cell.metadata["nbgrader"] = m
+        cells.append(cell)
+    nb = v4.new_notebook(cells=cells, metadata={
+        "kernelspec": dict(source_nb.metadata.get("kernelspec", {"name": "python3", "display_name": "Python 3",
+                                                                  "language": "python"})),
+        "language_info": {"name": "python"},
+    })
+    if duplicates:
+        notes.append(f"cell(s) {', '.join(duplicates)} appear more than once; the last copy was graded")
+    if stripped > 0:
+        notes.append(f"removed unknown or broken nbgrader metadata from {stripped} cell(s)")
+    if restored:
+        notes.append(f"restored deleted cell(s): {', '.join(restored)}")
+    return nb, notes
 
 
 def scan(root: Path, aid: str, student: str) -> list[tamper.Finding]:
@@ -405,78 +494,6 @@ def _trusted_ids(root: Path, aid: str) -> set[str] | None:
             return {c.name for c in nb.source_cells if c.locked}
     except Exception:
         return None
-
-
-def _gradebook_sources(root: Path, aid: str) -> dict[str, tuple[str, bool]]:
-    with gradebook(root) as gb:
-        nb = gb.find_notebook(aid, aid)
-        return {c.name: (c.source, bool(c.locked)) for c in nb.source_cells}
-
-
-def find_killing_cell(root: Path, aid: str, student: str, timeout: int) -> int | None:
-    """Index of the cell during which the kernel died, running the submission as nbgrader would (locked cells
-    restored from the gradebook); None when the kernel survives."""
-    import nbclient
-    from nbclient.exceptions import DeadKernelError
-
-    nb = nbu.read(root / "submitted" / student / aid / f"{aid}.ipynb")
-    sources = _gradebook_sources(root, aid)
-    for cell in nb.cells:
-        gid = nbu.grade_id(cell)
-        if gid in sources and sources[gid][1]:
-            cell.source = sources[gid][0]
-    current = {"index": None}
-
-    def on_start(cell, cell_index):
-        current["index"] = cell_index
-
-    client = nbclient.NotebookClient(
-        nb,
-        kernel_name="python3",
-        timeout=timeout,
-        allow_errors=True,
-        interrupt_on_timeout=True,
-        on_cell_start=on_start,
-        resources={"metadata": {"path": str(root / "submitted" / student / aid)}},
-    )
-    try:
-        client.execute()
-    except DeadKernelError:
-        return current["index"]
-    except Exception:
-        return current["index"] if current["index"] is not None else None
-    return None
-
-
-def salvage(root: Path, aid: str, student: str, timeout: int, env: dict | None) -> tuple[bool, str]:
-    """Grade a submission whose kernel died, without the cell that killed it. (graded?, note)."""
-    path = root / "submitted" / student / aid / f"{aid}.ipynb"
-    try:
-        nb = nbu.read(path)
-    except Exception as e:
-        return False, f"could not be read ({type(e).__name__})"
-    index = find_killing_cell(root, aid, student, timeout)
-    if index is None:
-        return False, "nbgrader could not grade it, and running it again did not show which cell fails"
-    cell = nb.cells[index]
-    gid = nbu.grade_id(cell)
-    target = index
-    if nbu.is_test(cell) or (gid and nbu.meta(cell).get("locked")):
-        owner = nbu.answer_of(gid)
-        target = next((i for i, c in enumerate(nb.cells) if nbu.grade_id(c) == owner), None)
-        if target is None:
-            return False, f"the kernel died in locked cell {index} ({gid}); no answer cell to blame"
-    _backup(root, student, aid)
-    killed = nb.cells[target]
-    killed.source = f"raise RuntimeError({KILLED_NOTE!r})"
-    if killed.cell_type == "code":
-        killed.outputs = []
-    nbu.write(nb, path)
-    proc = nbgrader(root, "autograde", aid, "--student", student, "--force", env=env)
-    if not (root / "autograded" / student / aid / f"{aid}.ipynb").exists():
-        return False, f"the kernel died in cell {index}; grading without it failed too:\n{proc.stderr[-600:]}"
-    what = f"cell {target}" + (f" ({nbu.grade_id(killed)})" if nbu.grade_id(killed) else "")
-    return True, f"the kernel died in cell {index}; graded with {what} replaced by an error (review it)"
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -502,10 +519,7 @@ def html_text(page: str) -> str:
 
 def feedback_leaks(page: str, source_nb) -> list[str]:
     text = {" ".join(line.split()) for line in html_text(page).split("\n")}
-    leaks = sorted(line for line in hidden_lines(source_nb) if line in text)
-    if nbu.HIDDEN[0] in page:
-        leaks.insert(0, nbu.HIDDEN[0])
-    return leaks
+    return sorted(line for line in hidden_lines(source_nb) if line in text)
 
 
 def _fill_results(root: Path, aid: str, report: Report) -> None:
@@ -561,12 +575,12 @@ def grade(
         out("no assignments in source/; nothing to grade")
         return report
     ensure_config(root)
-    timeout = int(
-        (env or {}).get("COURSE_CELL_TIMEOUT")
-        or os.environ.get("COURSE_CELL_TIMEOUT")
-        or bld.load_config(root).Execute.timeout
-    )
     prepare_gradebook(root, ids, outline)
+    off = str((env or {}).get("COURSE_SANDBOX", os.environ.get("COURSE_SANDBOX", ""))).lower() in ("off", "0", "no")
+    if off or sandbox.mode() is None:
+        from .trusted import UNSANDBOXED
+
+        out(UNSANDBOXED)
     exchange = collect_from == "exchange"
     if exchange:
         report.problems += collect_exchange(root, ids, out, env)
@@ -592,16 +606,7 @@ def grade(
         out(f"{aid}: autograding {len(students)} submission(s)")
         proc = nbgrader(root, "autograde", aid, "--force", env=env)
         for s in students:
-            r = report.results[(s, aid)]
-            if (root / "autograded" / s / aid / f"{aid}.ipynb").exists():
-                continue
-            graded, note = (
-                salvage(root, aid, s, timeout, env)
-                if _readable(root, aid, s)
-                else (False, "not graded: the submission is not a readable notebook")
-            )
-            r.status = "salvaged" if graded else "failed"
-            r.notes.append(note)
+            _read_record(root, aid, report.results[(s, aid)], report)
         if proc.returncode != 0 and all(
             r.status == "graded" for (s, a), r in report.results.items() if a == aid
         ):
@@ -613,11 +618,13 @@ def grade(
             report.problems.append(f"nbgrader generate_feedback {aid} failed:\n{fb.stderr[-1500:]}")
         source_nb = nbu.read(bld.notebook_path(root, "source", aid))
         for page in sorted((root / "feedback").glob(f"*/{aid}/*.html")):
+            student = page.parent.parent.name
             leaks = feedback_leaks(page.read_text(encoding="utf-8"), source_nb)
+            leaks += untrusted_tests(root / "autograded" / student / aid / f"{aid}.ipynb")
             if leaks:
                 page.unlink()  # a student must never receive it
                 report.problems.append(
-                    f"{page.relative_to(root)} contained hidden tests ({leaks[0][:40]!r}); removed"
+                    f"{page.relative_to(root)} withheld: {leaks[0][:60]!r}"
                 )
         if exchange:
             rel = nbgrader(root, "release_feedback", aid, env=env)
@@ -632,6 +639,54 @@ def grade(
     else:
         report.problems.append(f"nbgrader export failed:\n{exp.stderr[-1500:]}")
     return report
+
+
+def _read_record(root: Path, aid: str, r: Result, report: Report) -> None:
+    """Status and notes of one submission from what course/trusted.py recorded in the autograded notebook."""
+    path = root / "autograded" / r.student / aid / f"{aid}.ipynb"
+    if not path.exists():
+        r.status = "failed"
+        if _readable(root, aid, r.student):
+            r.notes.append("nbgrader could not grade it (see the autograde log)")
+        else:
+            r.notes.append("not graded: the submission is not a readable notebook")
+        return
+    try:
+        record = nbu.read(path).metadata.get("course_grading", {})
+    except Exception:
+        record = {}
+    if record.get("sandbox") in (None, "none"):
+        r.unsandboxed = True
+        r.notes.append("graded without a sandbox: its code ran as the grader's user (review it)")
+    for event in record.get("events", []):
+        where = f"cell {event['cell']}" + (f" ({event['grade_id']})" if event.get("grade_id") else "") \
+            if "cell" in event else event.get("while", "a check")
+        kind = event.get("event")
+        if kind == "died":
+            r.status = "salvaged"
+            r.notes.append(f"the kernel died in {where}; graded without it (review it)")
+        elif kind == "hung":
+            r.status = "salvaged"
+            r.notes.append(f"{where} did not stop when interrupted; the kernel was ended and graded without it")
+        elif kind == "timeout":
+            r.notes.append(f"{where} ran too long and was interrupted")
+    for problem in record.get("problems", []):
+        report.problems.append(f"{r.student} / {aid}: {problem}")
+
+
+def untrusted_tests(autograded: Path) -> list[str]:
+    """Test cells of an autograded notebook whose outputs are not exactly what the trusted scorer wrote."""
+    from .trusted import digest
+
+    try:
+        nb = nbu.read(autograded)
+    except Exception:
+        return [f"{autograded.name} cannot be read"]
+    bad = []
+    for cell in nb.cells:
+        if nbu.is_test(cell) and cell.metadata.get("course_trusted") != digest(cell.get("outputs", [])):
+            bad.append(f"test cell {nbu.grade_id(cell)} has outputs the scorer did not write")
+    return bad
 
 
 def _readable(root: Path, aid: str, student: str) -> bool:

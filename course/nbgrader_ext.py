@@ -20,6 +20,8 @@ __all__ = ["StripHiddenTests", "LatePenaltyPerDay"]
 class StripHiddenTests(ClearHiddenTests):
     """For feedback: drop hidden-test regions from test cells, and the tracebacks of errors in those cells.
 
+    Other cells are left alone (the delimiter's text in a student's cell is the student's own text).
+
     A traceback quotes the lines around the failing one, which can include the hidden test and its key; the
     student keeps the error's name and message and everything the checks printed.
     """
@@ -30,8 +32,16 @@ class StripHiddenTests(ClearHiddenTests):
     ).tag(config=True)
 
     def preprocess_cell(self, cell, resources, cell_index):
-        had_hidden = cell.cell_type == "code" and self.begin_test_delimeter in cell.source
-        cell, resources = super().preprocess_cell(cell, resources, cell_index)
+        # Only test cells hold hidden tests; a student's own cell may contain the delimiter's text, and
+        # nbgrader would then fail the whole page ("No end hidden tests statement found").
+        m = cell.get("metadata", {}).get("nbgrader", {})
+        if not (cell.cell_type == "code" and m.get("grade") and not m.get("solution")):
+            return cell, resources
+        had_hidden = self.begin_test_delimeter in cell.source
+        try:
+            cell, resources = super().preprocess_cell(cell, resources, cell_index)
+        except RuntimeError:  # an unterminated region: drop everything from its start
+            cell.source = cell.source.split(self.begin_test_delimeter)[0].rsplit("\n", 1)[0]
         if had_hidden:
             for output in cell.get("outputs", []):
                 if output.get("output_type") == "error":

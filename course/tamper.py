@@ -1,9 +1,9 @@
 """Scan the cells a student wrote for code that could change how their notebook is graded.
 
-Student code runs in the same kernel as the checks, so it could patch `course` or `robodyn`, replace modules
-in `sys.modules`, change builtins, rewrite functions through their internals, or run code assembled from
-strings. Hidden tests take fresh references (see course.checks), which defeats the simple cases; this scanner
-reports the rest for a person to review. It never changes a score.
+Student code could patch `course` or `robodyn`, replace modules in `sys.modules`, change builtins, rewrite
+functions through their internals, or run code assembled from strings. None of that can change a grade any more:
+keys and scores live in the trusted scorer, outside the student's sandboxed kernel (course/trusted.py). This
+scanner is a reviewer's aid: it reports such code for a person to look at, and it never changes a score.
 
     findings = scan_notebook(nb, trusted={"setup", "q1_test"})
     for f in findings: print(f)   # cell 7 (ex1_M) line 3: assigns to ck.check_expr (a module's attribute)
