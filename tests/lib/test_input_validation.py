@@ -193,3 +193,37 @@ def test_robot_parameters_are_checked():
         rd.robots.planar_nr(2, lengths=[1, -1])
     with pytest.raises(ValueError, match="mass must be positive"):
         rd.robots.rp_arm(m1=-1)
+
+
+def test_a_spatial_inertia_with_its_coupling_block_on_one_side_only_is_refused():
+    # m [c] above the diagonal without its transpose below: no rigid body has it (G must equal G^T)
+    M, G, S = _data()
+    G[0, :3, 3:] = G[0, 3, 3] * rd.skew([0.01, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"G_list\[0\] is not symmetric"):
+        rd.OpenChain(M, G, S)
+
+
+def test_actuators_for_another_number_of_joints_are_refused():
+    with pytest.raises(ValueError, match="actuators are given for 3 joints, expected 2"):
+        rd.robots.planar_2r(actuators=rd.Actuators.make(3, gear_ratio=10.0))
+
+
+def test_link_zero_is_the_base_not_a_link():
+    with pytest.raises(ValueError, match="link = 0: expected a link number 1..2"):
+        rd.point_jacobian(rd.robots.planar_2r(), [0, 0], link=0)
+
+
+def test_a_zero_time_step_is_refused():
+    # dt = 0 would "simulate" a motionless robot whatever the torques
+    with pytest.raises(ValueError, match="dt = 0: the time step must be positive"):
+        rd.simulate(rd.robots.planar_2r(), [0, 0], [0, 0], [1, 1], 0.0, 3)
+
+
+def test_redundant_constraints_are_refused_with_the_fix():
+    # theta1 + theta2 = const written twice: A M^-1 A^T (and the KKT matrix) is singular, lambda not unique
+    arm = rd.robots.planar_2r()
+    A = np.array([[1.0, 1.0], [2.0, 2.0]])
+    with pytest.raises(ValueError, match="not independent.*remove the redundant rows"):
+        rd.constraint_projector(arm, [0.2, 0.9], A)
+    with pytest.raises(ValueError, match="not independent.*remove the redundant rows"):
+        rd.constrained_forward_dynamics(arm, [0.2, 0.9], [0.5, -0.5], [1.0, 0.0], A)

@@ -89,3 +89,37 @@ def test_simulation_agrees_with_mr_forward_dynamics_trajectory_for_euler():
     # MR records the state before each step: rows 0..steps-1 of ours
     np.testing.assert_allclose(traj.theta[:steps], ref_th, atol=1e-10)
     np.testing.assert_allclose(traj.dtheta[:steps], ref_dth, atol=1e-10)
+
+
+def test_simulation_with_a_tip_wrench_agrees_with_mr_forward_dynamics_trajectory():
+    # the same Euler steps as MR's ForwardDynamicsTrajectory, now with a nonzero constant Ftipmat
+    chain = rd.robots.mr_3link()
+    rng = np.random.default_rng(6)
+    th0, dth0 = rng.uniform(-1, 1, (2, 3))
+    steps, dt = 20, 0.01
+    taus = rng.uniform(-1, 1, (steps, 3))
+    F_tip = np.array([1.0, -2.0, 0.5, 8.0, -5.0, 6.0])
+    ref_th, ref_dth = mr.ForwardDynamicsTrajectory(th0, dth0, taus, chain.gravity, np.tile(F_tip, (steps, 1)),
+                                                   *_mr(chain), dt, 1)
+    traj = rd.simulate(chain, th0, dth0, taus, dt, steps, integrator="euler", F_tip=F_tip)
+    np.testing.assert_allclose(traj.theta[:steps], ref_th, atol=1e-10)
+    np.testing.assert_allclose(traj.dtheta[:steps], ref_dth, atol=1e-10)
+    free = rd.simulate(chain, th0, dth0, taus, dt, steps, integrator="euler")
+    assert np.abs(free.dtheta[:steps] - ref_dth).max() > 1e-2  # the wrench matters at this size
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_dynamics_use_the_gravity_they_are_given_as_modern_robotics_does(seed):
+    # g differs from chain.gravity (direction and size), so a function that fell back to chain.gravity fails
+    chain = rd.robots.ur5()
+    rng = np.random.default_rng(seed)
+    th, dth, ddth, tau, F = state(rng, chain.n)
+    g = rng.normal(size=3) * 5
+    data = _mr(chain)
+    np.testing.assert_allclose(rd.inverse_dynamics(chain, th, dth, ddth, g=g, F_tip=F),
+                               mr.InverseDynamics(th, dth, ddth, g, F, *data), **TOL)
+    np.testing.assert_allclose(rd.gravity_forces(chain, th, g=g), mr.GravityForces(th, g, *data), **TOL)
+    ref = mr.ForwardDynamics(th, dth, tau, g, F, *data)
+    for method in ("aba", "solve"):
+        np.testing.assert_allclose(rd.forward_dynamics(chain, th, dth, tau, g=g, F_tip=F, method=method), ref,
+                                   rtol=1e-9, atol=1e-9 * max(1.0, float(np.max(np.abs(ref)))))

@@ -113,3 +113,16 @@ def test_cube_and_sphere_of_exercise_7():
     I_par = rd.parallel_axis(Ic, 2, [0, 0, 1 - com]) + rd.parallel_axis(Is, 1, [0, 0, 3 - com])
     np.testing.assert_allclose(G[:3, :3], I_par, atol=1e-12)
     np.testing.assert_allclose(np.diag(G), [4.4, 4.4, 26 / 15, 3, 3, 3], atol=1e-12)
+
+
+@given(seeds)
+def test_kinetic_energy_of_a_body_is_half_m_v2_plus_half_w_I_w_in_its_centre_of_mass_frame(seed):
+    # MR eq. 8.43 in the centre-of-mass frame: K = 1/2 m |v|^2 + 1/2 w^T I w (translation plus rotation)
+    rng = np.random.default_rng(seed)
+    m = rng.uniform(0.5, 3)
+    a, b = rng.uniform(0.1, 1, 2)
+    R = rotation(rng)
+    I = R @ np.diag([a, b, rng.uniform(abs(a - b), a + b)]) @ R.T
+    w, v = rng.normal(size=(2, 3))
+    K = rd.kinetic_energy_of_body(rd.spatial_inertia(m, I), np.r_[w, v])
+    np.testing.assert_allclose(K, 0.5 * m * v @ v + 0.5 * w @ I @ w, rtol=1e-12)
