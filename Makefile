@@ -12,7 +12,7 @@ FROM ?=
 LAB_FLAGS ?= $(if $(filter 0,$(shell id -u)),--allow-root)
 
 # release/ and the others are folders too: without .PHONY, make would call them up to date.
-.PHONY: setup test bench lab release grade clean drop-slow-imports
+.PHONY: setup test bench mutate lab release grade clean drop-slow-imports
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -36,6 +36,11 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m bench
+
+# Plant each bug of tools/mutants.py in a temporary copy of the repository and check that the tests catch it;
+# fails if one survives. make mutate [GROUP=library|symbolic]
+mutate: $(STAMP)
+	$(BIN)/python tools/mutate.py $(if $(GROUP),--group $(GROUP))
 
 # JupyterLab at the course root, where nbgrader_config.py is, with nbgrader's assignment list, formgrader and
 # validate extensions.
