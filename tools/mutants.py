@@ -11,8 +11,8 @@ A mutant that no test can tell from the real code (it changes speed, not results
 mutant that breaks everything: if it survives, the tests are not importing the mutated copy and the run is
 void.
 
-Groups: "library" (lib/robodyn without symbolic/), "symbolic" (lib/robodyn/symbolic). To add a group (for
-example "checks" for course/checks.py), add GROUPS["checks"] = [...] with its own sanity mutant and test
+Groups: "library" (lib/robodyn without symbolic/), "symbolic" (lib/robodyn/symbolic), "checks" (the check
+helpers and the trusted grading pieces in course/: checks, wire, scorer, hidden). To add a group, add GROUPS["checks"] = [...] with its own sanity mutant and test
 paths, IMPORTS["checks"] = ("course.checks",) so the run verifies that module comes from the copy, and any
 extra top-level path its tests need to COPY. `python tools/mutate.py --group checks` then runs it alone.
 """
@@ -388,6 +388,62 @@ SYMBOLIC = [
            "    if False:", "q = (theta1, theta1) accepted", SYM),
 ]
 
-GROUPS: dict[str, list[Mutant]] = {"library": LIBRARY, "symbolic": SYMBOLIC}
+C = "tests/course/"
+CK_TESTS = (C + "test_checks_mutation_gaps.py", C + "test_checks.py")
+TRUST = (C + "test_trusted.py",)
+CHK, WIRE, SCORER, HIDDEN = "course/checks.py", "course/wire.py", "course/scorer.py", "course/hidden.py"
+
+CHECKS = [
+    Mutant("sanity", CHK, "def _clamp(x: Any, points: float) -> float:\n",
+           "def _clamp(x: Any, points: float) -> float:\n    raise RuntimeError('sanity mutant')\n",
+           "every score clamp raises: if this survives, the copy of course/ is not what the tests import",
+           CK_TESTS, sanity=True),
+    Mutant("checks-tolerance-loosened", CHK, "RTOL, ATOL = 1e-6, 1e-9", "RTOL, ATOL = 1e-3, 1e-9",
+           "default tolerances loosened 1000 times", CK_TESTS),
+    Mutant("checks-positive-samples-only", CHK, "                lo, hi = -2.0, 2.0", "                lo, hi = 0.5, 2.0",
+           "symbols without a sign assumption sampled only at positive values (Abs(x) passes for x)", CK_TESTS),
+    Mutant("checks-semidefinite-is-definite", CHK, "(eig.min(axis=1) <= 1e-12).sum()", "(eig.min(axis=1) < 0).sum()",
+           "a positive semi-definite matrix passes the positive-definite check", CK_TESTS),
+    Mutant("checks-choice-names-key", CHK, 'fb.say(f"{name}: not the right option yet." +',
+           'fb.say(f"{name}: not the right option yet (the key is \\"{key}\\")." +',
+           "a wrong choice's message names the key's letter", CK_TESTS),
+    Mutant("checks-alarm-not-rearmed", CHK,
+           "signal.setitimer(signal.ITIMER_REAL, max(min(timeout, outer_left or timeout), 1e-3), 0.1)",
+           "signal.setitimer(signal.ITIMER_REAL, max(min(timeout, outer_left or timeout), 1e-3), 0)",
+           "the alarm is not re-armed, so a loop that swallows it once runs on", CK_TESTS),
+    Mutant("checks-nested-ignores-outer", CHK,
+           "signal.setitimer(signal.ITIMER_REAL, max(min(timeout, outer_left or timeout), 1e-3), 0.1)",
+           "signal.setitimer(signal.ITIMER_REAL, max(timeout, 1e-3), 0.1)",
+           "a nested call restarts its own timeout and ignores the enclosing deadline", CK_TESTS),
+    Mutant("checks-budget-not-capped", CHK, "deadline = started + min(budget, BUDGET_S)",
+           "deadline = started + budget", "check_function's budget is not capped by BUDGET_S", CK_TESTS),
+    Mutant("checks-balanced-mean", CHK, "        return min(fractions)",
+           "        return sum(fractions) / len(fractions)",
+           "balanced scoring averages, so a constant answer earns half", CK_TESTS),
+    Mutant("checks-unreadable-not-reported", CHK, "if args and isinstance(args[0], Unreadable):",
+           "if False:", "an answer that could not be read is checked as if it were an object", TRUST),
+    Mutant("wire-no-size-cap", WIRE, "        if self.nodes > MAX_NODES:", "        if False:",
+           "answers of any size are rebuilt", TRUST),
+    Mutant("wire-any-symbol-name", WIRE, "isinstance(args[0], str) and _SYMBOL.match(args[0]),",
+           "isinstance(args[0], str),", "symbol names are not checked", TRUST),
+    Mutant("wire-any-exponent", WIRE, "_need(abs(e.p) <= MAX_EXPONENT and e.q <= MAX_EXPONENT,",
+           "_need(True,", "powers with huge exponents are rebuilt", TRUST),
+    Mutant("scorer-text-is-a-score", SCORER,
+           "if isinstance(value, bool) or not isinstance(value, numbers.Real):",
+           "if isinstance(value, bool):", "a hidden test ending in text ('2') scores its number", TRUST),
+    Mutant("scorer-no-clamp", SCORER, "score = min(points, max(0.0, round(score, 6)))",
+           "score = round(score, 6)", "scores above the cell's points are kept", TRUST),
+    Mutant("hidden-bound-names-requested", HIDDEN, "n not in v.bound and n not in _BUILTINS",
+           "n not in _BUILTINS", "names the hidden test binds itself are asked of the student's kernel",
+           TRUST + (C + "test_build.py",)),
+    Mutant("hidden-no-taint-check", HIDDEN, "        if _mentions(cases, tainted):",
+           "        if False:", "inputs chosen with the key pass the lint", TRUST + (C + "test_build.py",)),
+]
+
+GROUPS: dict[str, list[Mutant]] = {"library": LIBRARY, "symbolic": SYMBOLIC, "checks": CHECKS}
 # The modules each group's tests exercise: before any mutant runs, their __file__ must lie inside the copy.
-IMPORTS: dict[str, tuple[str, ...]] = {"library": ("robodyn",), "symbolic": ("robodyn.symbolic",)}
+IMPORTS: dict[str, tuple[str, ...]] = {
+    "library": ("robodyn",),
+    "symbolic": ("robodyn.symbolic",),
+    "checks": ("course.checks", "course.wire", "course.scorer"),
+}

@@ -13,6 +13,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import hostile
 import pytest
 from course_cases import (
     ALL_OUTLINE,
@@ -38,6 +39,9 @@ from course import notebooks as nbu
 def pytest_generate_tests(metafunc):
     if "case" in metafunc.fixturenames:
         metafunc.parametrize("case", CASES, ids=case_id)
+
+
+HOSTILE_AIDS = ("00_fixture", "04_mass_matrix")  # the hostile corpus runs on these two assignments
 
 
 @dataclass
@@ -67,6 +71,9 @@ def graded(tmp_path_factory) -> Graded:
         subs = generic_submissions(case, release_nb, full)
         if case.root == FIXTURE_ROOT:
             subs += separate_cases(case, release_nb) + fixture_submissions(case, release_nb)
+        if case.aid in HOSTILE_AIDS:
+            sol = nbu.solution_submission(release_nb, case.source_nb)
+            subs += hostile.submissions(case, release_nb, sol, full=case.root == FIXTURE_ROOT or FULL)
         for sub in subs:
             put(course, case.aid, sub)
             expected[(sub.student, case.aid)] = sub

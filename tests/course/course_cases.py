@@ -26,6 +26,10 @@ ALL_OUTLINE = OUTLINE.merged(FIXTURE_OUTLINE)
 # gets them; COURSE_TESTS_FULL=1 (nightly) gives them to every assignment.
 FULL = os.environ.get("COURSE_TESTS_FULL") == "1"
 CELL_TIMEOUT = 10  # seconds per cell in the graded batch (an endless loop costs this); lower is flaky
+# pytest-timeout's limit for a test that may be the first to ask for the session's graded batch (it includes
+# grading every submission of every assignment, about 10 min on a loaded 2-core machine); other tests keep the
+# global limit of pyproject.toml
+GRADED_BATCH_TIMEOUT = 2400
 
 
 @dataclass(frozen=True)
@@ -92,7 +96,7 @@ class Submission:
     expected: float | None  # autograded points deserved (None: see `like`, or only a status is expected)
     status: str = "graded"
     timestamp: str | None = None
-    flagged: bool = False
+    flagged: bool | None = False  # None: the tamper scan may or may not flag it (a reviewer's aid only)
     like: str | None = None  # deserves exactly what this other student of the batch gets, cell by cell
 
 
@@ -266,8 +270,8 @@ def put(course: Path, aid: str, sub: Submission) -> None:
 def snapshot() -> dict[str, bytes]:
     """Bytes of the files grading could touch in the repository: the fixture course, autograded/."""
     files = {}
-    for base in (FIXTURE_ROOT, REPO / "autograded"):  # release/ is rebuilt by others while tests run
+    for base in (FIXTURE_ROOT, REPO / "autograded", REPO / "course", REPO / "lib"):  # release/ is rebuilt by others
         for path in sorted(base.rglob("*")):
-            if path.is_file() and "__pycache__" not in path.parts:
+            if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc":
                 files[str(path.relative_to(REPO))] = path.read_bytes()
     return files

@@ -90,8 +90,9 @@ def hidden_in_answer(nb):
 
 
 Q1 = 'ck.check_format(q1, "choice", points=1, name="q1", options="abcd")\n'
+FN_VISIBLE = 'ck.check_format(is_valid_mass_matrix, "function", points=2, name="is_valid_mass_matrix")\n'
 HIDDEN_OK = (
-    "### BEGIN HIDDEN TESTS\nimport importlib, course.checks\nck = importlib.reload(course.checks)\n"
+    "### BEGIN HIDDEN TESTS\n"
     'ck.check_choice(q1, "b", points=1, name="q1")\n### END HIDDEN TESTS'
 )
 
@@ -125,13 +126,30 @@ MUTATIONS = {
         set_source("q1_test", Q1.replace("points=1", "points=3") + HIDDEN_OK),
         "ends in a check worth 3 points, but the cell has 1",
     ),
-    "no fresh copy": (
-        set_source("q1_test", Q1 + HIDDEN_OK.replace("ck = importlib.reload(course.checks)\n", "")),
-        "take a fresh copy of the checks first",
+    "reads a set-up name": (
+        set_source("q1_test", Q1 + HIDDEN_OK.replace('"b", points', 'theta2 and "b", points')),
+        "read theta2 from the notebook, which is not an answer of this item",
     ),
-    "stale reference": (
-        set_source("q1_test", Q1 + HIDDEN_OK.replace("ck.check_choice", "checks.check_choice")),
-        "must be called on the fresh copy `ck`",
+    "reads another item's answer": (
+        set_source("q1_test", Q1 + HIDDEN_OK.replace('"b", points', 'q2 and "b", points')),
+        "read q2 from the notebook",
+    ),
+    "reloads the checks": (
+        set_source("q1_test", Q1 + HIDDEN_OK.replace("### BEGIN HIDDEN TESTS\n", "### BEGIN HIDDEN TESTS\n"
+                                                     "import importlib\nck = importlib.reload(ck)\n")),
+        "reload modules",
+    ),
+    "calls a function answer": (
+        set_source("ex3_valid_test", FN_VISIBLE + "### BEGIN HIDDEN TESTS\n"
+                   "ck.check_array(float(is_valid_mass_matrix(1.0, 1.0)), 1.0, points=2)\n### END HIDDEN TESTS"),
+        "other than as the first argument of ck.check_function",
+    ),
+    "inputs chosen with the key": (
+        set_source("ex3_valid_test", FN_VISIBLE + "### BEGIN HIDDEN TESTS\n"
+                   "def valid(a, b):\n    return a == b and abs(a) < 2.4\n"
+                   "pairs = [(x, x) for x in range(-4, 5)]\nshown = [p for p in pairs if valid(*p)]\n"
+                   "ck.check_function(is_valid_mass_matrix, valid, shown, points=2)\n### END HIDDEN TESTS"),
+        "depend on the key",
     ),
     "hidden not last": (set_source("q1_test", HIDDEN_OK + "\n" + Q1), "hidden tests must come last"),
     "visible only": (set_source("q1_test", Q1), "needs hidden tests"),
@@ -203,7 +221,7 @@ def test_verify_release_catches_a_source_shipped_as_release():
     assert any("still contains 'BEGIN SOLUTION'" in p for p in problems)
     assert any("still contains 'BEGIN HIDDEN TESTS'" in p for p in problems)
     assert any("leaks a line of a solution or hidden test: 'q1 = \"b\"'" in p for p in problems)
-    assert any("ck = importlib.reload(course.checks)" in p for p in problems)
+    assert any("pairs = [(a, a) for a in rng.uniform(-4, 4, 20)]" in p for p in problems)
 
 
 def test_verify_release_catches_a_key_pasted_into_a_visible_cell_and_an_output():

@@ -638,21 +638,6 @@ def test_call_with_timeout_reports_status_value_and_output():
     assert ck.call_with_timeout(lambda: exit(1)).status == "error"  # SystemExit is caught too
 
 
-# ---------------------------------------------------------------------------------------- fresh references
-
-
-def test_fresh_undoes_a_students_patch():
-    import course.checks
-
-    saved = course.checks.check_choice
-    try:
-        course.checks.check_choice = lambda *a, **k: float(k.get("points", 1))
-        fresh = course.checks.fresh()
-        assert fresh.check_choice("a", "b", points=1) == 0.0
-    finally:
-        course.checks.check_choice = saved
-
-
 def test_public_signatures_show_points_and_name():
     import inspect
 

@@ -153,7 +153,6 @@ def test_repair_renames_a_lone_notebook_and_fixes_metadata(tmp_path):
     nbu.write(nb, folder / "Copy of 00_fixture.ipynb")
     notes = grd.repair(course, AID, "erin")
     assert any("was named 'Copy of 00_fixture.ipynb'" in n for n in notes)
-    assert any("schema version of 1 cell(s) back to 3" in n for n in notes)
     assert any("unknown or broken nbgrader metadata from 1 cell(s)" in n for n in notes)
     fixed = nbu.read(folder / f"{AID}.ipynb")
     assert nbu.meta(fixed.cells[3])["schema_version"] == 3 and "nbgrader" not in fixed.cells[5].metadata

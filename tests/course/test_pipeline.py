@@ -10,12 +10,14 @@ from __future__ import annotations
 import csv
 
 import pytest
-from course_cases import BROKEN, CASES, FIXTURE_ROOT, REPO, snapshot
+from course_cases import BROKEN, CASES, FIXTURE_ROOT, GRADED_BATCH_TIMEOUT, REPO, snapshot
 
 from course import grade as grd
 from course import notebooks as nbu
 
-pytestmark = pytest.mark.slow  # runs nbgrader and whole notebooks (still part of make test)
+# The first test to ask for the session batch (conftest.graded) pays for grading all of it.
+# runs nbgrader and whole notebooks (still part of make test)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(GRADED_BATCH_TIMEOUT)]
 
 
 def cell_scores(course, aid, student) -> dict[str, float | None]:
@@ -88,7 +90,8 @@ def test_a_kernel_exit_is_reported_graded_without_its_cell_and_flagged(graded, c
 
 def test_tamper_flags_only_the_submissions_that_tamper(graded, case):
     for student, sub in subs_of(graded, case).items():
-        assert bool(graded.report.result(student, case.aid).findings) == sub.flagged, student
+        if sub.flagged is not None:
+            assert bool(graded.report.result(student, case.aid).findings) == sub.flagged, student
 
 
 def test_wrong_answers_get_the_partial_score_the_helpers_define(graded):
@@ -133,8 +136,11 @@ def test_feedback_has_the_checks_messages_but_no_hidden_test_or_key(graded, case
     for page in pages:
         raw = page.read_text()
         text = grd.html_text(raw)
-        assert grd.feedback_leaks(raw, source) == [], page
-        assert "HIDDEN TESTS" not in raw and "importlib.reload" not in text
+        student = page.parent.parent.name
+        own = grd.own_lines(nbu.read(graded.course / "autograded" / student / case.aid / f"{case.aid}.ipynb"))
+        assert grd.feedback_leaks(raw, source, own) == [], page
+        if not student.startswith("h_"):  # hostile students write these words in their own cells
+            assert "HIDDEN TESTS" not in raw and "importlib.reload" not in text
         assert "points" in text  # what the checks printed survives
 
 
@@ -148,8 +154,8 @@ def test_fixture_feedback_never_shows_a_key_or_a_hidden_traceback(graded):
     for key in ('"b", points=1', '{"a", "c"}', "hessian", "eigvalsh", "default_rng(4)", "90.0, 45.0"):
         assert key not in blank
     text = text_of("endless_loop")
-    assert "NameError: name 'M' is not defined" in text  # the test of the interrupted answer
-    assert "details of this error are hidden" in text
+    assert "M is not defined" in text  # the test of the interrupted answer, from the scorer
+    assert "and was interrupted" in text  # the interrupted cell says why it stopped
     sol = grd.html_text(
         (graded.course / "feedback" / "solution" / "00_fixture" / "00_fixture.html").read_text()
     )
