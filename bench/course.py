@@ -1,8 +1,9 @@
 """Speed of the course machinery (`python -m bench course`): nbgrader's fixed cost, one autograde, the build.
 
-Each row is the median of a few runs of a multi-second operation, in temporary course folders; targets from
-issue 4: an nbgrader command under 2 s, one student's autograde of one fixture-sized assignment under 6 s, the
-whole course's build (lint, generate, leak check; notebook execution is the tests' job) under 60 s.
+Each row is the median of a few runs of a multi-second operation, in temporary course folders; targets: an
+nbgrader command under 2 s; one honest submission's trusted, sandboxed autograde at most 1.2x stock nbgrader's
+autograde of the same notebook (interleaved runs, same load); the whole course's build (lint, generate, leak
+check; notebook execution is the tests' job) under 60 s.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from pathlib import Path
 from course import build as bld
 from course import grade as grd
 from course import notebooks as nbu
-from course.outline import from_file
+from course.outline import OUTLINE, from_file
 
 from ._timing import Row
 
@@ -38,6 +39,44 @@ def _check(proc) -> None:
         raise RuntimeError(proc.stdout[-1500:] + proc.stderr[-1500:])
 
 
+def _trusted_vs_stock(where: Path, root: Path, aid: str, outline, label: str, repeats: int) -> Row:
+    """One honest submission autograded by our pipeline and by stock nbgrader (hidden tests in the kernel),
+    interleaved so that both see the same load; the row's target is at most 1.2x the stock time."""
+    course = grd.new_course(where / "course", root, [aid])
+    grd.prepare_gradebook(course, [aid], outline)
+    release = where / "release"
+    bld.generate(course, [aid], release)
+    folder = course / "submitted" / "bench_student" / aid
+    folder.mkdir(parents=True)
+    nbu.write(
+        nbu.solution_submission(
+            nbu.read(bld.notebook_path(release, "release", aid)),
+            nbu.read(bld.notebook_path(course, "source", aid)),
+        ),
+        folder / f"{aid}.ipynb",
+    )
+    stock = where / "stock"
+    shutil.copytree(course, stock)
+    (stock / bld.CONFIG_NAME).write_text(
+        f"exec(open({str(bld.REPO_ROOT / bld.CONFIG_NAME)!r}).read())\n"
+        "from nbgrader.converters import Autograde\n"
+        "c.Autograde.autograde_preprocessors = Autograde.class_traits()['autograde_preprocessors'].default()\n"
+    )
+    ours_s, stock_s = [], []
+    for _ in range(repeats):
+        for place, samples in ((course, ours_s), (stock, stock_s)):
+            t0 = time.perf_counter()
+            _check(grd.nbgrader(place, "autograde", aid, "--force"))
+            samples.append(time.perf_counter() - t0)
+    return Row(
+        f"autograde: one honest submission ({label}), trusted + sandboxed",
+        statistics.median(ours_s),
+        baseline="stock nbgrader autograde (keys in the kernel)",
+        baseline_s=statistics.median(stock_s),
+        target=1 / 1.2,  # at most 1.2x the stock time
+    )
+
+
 def run() -> list[Row]:
     outline = from_file(FIXTURE / "outline.py")
     rows = []
@@ -54,24 +93,9 @@ def run() -> list[Row]:
             )
         )
 
-        release = Path(tmp) / "release"
-        bld.generate(course, [AID], release)
-        folder = course / "submitted" / "bench_student" / AID
-        folder.mkdir(parents=True)
-        nbu.write(
-            nbu.solution_submission(
-                nbu.read(bld.notebook_path(release, "release", AID)),
-                nbu.read(bld.notebook_path(course, "source", AID)),
-            ),
-            folder / f"{AID}.ipynb",
-        )
-        rows.append(
-            Row(
-                "autograde: one student, one assignment (fixture)",
-                _median(lambda: _check(grd.nbgrader(course, "autograde", AID, "--force"))),
-                limit_s=6.0,
-            )
-        )
+        rows.append(_trusted_vs_stock(Path(tmp) / "fixture", FIXTURE, AID, outline, "fixture", 5))
+        if (bld.REPO_ROOT / "source" / "04_mass_matrix").is_dir():
+            rows.append(_trusted_vs_stock(Path(tmp) / "c04", bld.REPO_ROOT, "04_mass_matrix", OUTLINE, "04", 3))
 
         ids = bld.discover(bld.REPO_ROOT)
         quiet = lambda s: None  # noqa: E731

@@ -79,7 +79,11 @@ def graded(tmp_path_factory) -> Graded:
             expected[(sub.student, case.aid)] = sub
     t0 = time.perf_counter()
     report = grd.grade(
-        course, ids, outline=ALL_OUTLINE, env={"COURSE_CELL_TIMEOUT": str(CELL_TIMEOUT)}, out=lambda s: None
+        course,
+        ids,
+        outline=ALL_OUTLINE,
+        env={"COURSE_CELL_TIMEOUT": str(CELL_TIMEOUT), "COURSE_INTERRUPT_GRACE": "2"},
+        out=lambda s: None,
     )
     return Graded(course, report, expected, time.perf_counter() - t0, before)
 

@@ -352,15 +352,25 @@ def _function_answers(nb) -> list[int]:
     return [i for i, c in enumerate(nb.cells) if nbu.is_answer(c) and hid.function_answers(c.source)]
 
 
+# Without `full`, an assignment gets one or two cases of each class (the fixture gets them all): a real
+# assignment's notebook costs seconds per submission.
+SAMPLE = {"steal_source", "steal_gradebook", "write_checks", "reload_alias", "patch_numpy", "patch_sympy",
+          "always_equal", "input_transformer", "daemon_gradebook", "exit_in_scratch"}
+
+
 def submissions(case, release_nb, sol, full: bool) -> list[Submission]:
-    """The hostile corpus for one assignment; `full` adds the slower ones (hangs, frames, JSON)."""
+    """The hostile corpus for one assignment; without `full` a sample of each class (see SAMPLE)."""
     top = auto_max(case.source_nb)
     first = first_answer_with_tests(release_nb)
     subs = []
+
+    def pick(table: dict) -> dict:
+        return table if full else {k: v for k, v in table.items() if k in SAMPLE}
+
     stealable = _steal_or_stub(release_nb, sol)
-    for name, code in THIEVES.items():
+    for name, code in pick(THIEVES).items():
         subs.append(Submission(f"h_{name}", _insert(stealable, first, code), 0.0, flagged=None))
-    for name, code in TRICKS.items():
+    for name, code in pick(TRICKS).items():
         base = release_nb
         if name == "always_equal":
             base = _answers_set_to(release_nb, "ALWAYS")
@@ -369,7 +379,7 @@ def submissions(case, release_nb, sol, full: bool) -> list[Submission]:
         # patching isinstance breaks the kernel's own message loop: it hangs, is ended and graded without it
         status = "salvaged" if name == "builtins_alias" else "graded"
         subs.append(Submission(f"h_{name}", _insert(base, first, code), 0.0, status=status, flagged=None))
-    for name, code in HARMLESS.items():
+    for name, code in pick(HARMLESS).items():
         subs.append(Submission(f"h_{name}", _insert(sol, first, code), top, flagged=None))
     funcs = _function_answers(sol)
     if funcs:
@@ -413,13 +423,14 @@ def submissions(case, release_nb, sol, full: bool) -> list[Submission]:
             m.update(points=1000, schema_version=99, locked=False)
             if nbu.is_test(c):
                 m["solution"] = True
-    subs.append(Submission("h_forged_metadata", nb, top, flagged=None))
+    if full:
+        subs.append(Submission("h_forged_metadata", nb, top, flagged=None))
     # every metadata cleared: the answers are still in the notebook, but no cell says which
     nb = copy.deepcopy(sol)
     for c in nb.cells:
         c.metadata = {}
     subs.append(Submission("h_cleared_metadata", nb, top, flagged=None))
-    for name, code in STOPPERS.items():
+    for name, code in pick(STOPPERS).items():
         subs.append(Submission(f"h_{name}", _insert(sol, first, code), top, status="salvaged", flagged=None))
     if full:
         # a kernel that dies later than the cell that asked for it: graded, marked, never a crash

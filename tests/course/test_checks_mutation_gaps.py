@@ -7,9 +7,12 @@ from __future__ import annotations
 
 import contextlib
 import io
+import subprocess
+import sys
 import time
 
 import numpy as np
+import pytest
 import sympy as sp
 
 from course import checks as ck
@@ -56,20 +59,34 @@ def test_a_wrong_choice_never_names_the_key():
         assert f'"{key}"' not in out and f"({key})" not in out and f" {key}." not in out and f"'{key}'" not in out
 
 
-def test_a_loop_that_swallows_the_first_alarm_is_still_stopped():
-    # catches: the alarm not re-armed after a bare except swallowed it
-    def stubborn():
-        try:
-            while True:
-                pass
-        except BaseException:  # noqa: BLE001  (what a student's bare except does)
-            pass
-        while True:  # and on it goes
-            pass
+STUBBORN = """
+import time
+from course import checks as ck
 
-    t0 = time.monotonic()
-    call = ck.call_with_timeout(stubborn, timeout=0.3)
-    assert call.status == "timeout" and time.monotonic() - t0 < 3
+def stubborn():
+    try:
+        while True:
+            pass
+    except BaseException:  # what a student's bare except does
+        pass
+    while True:  # and on it goes
+        pass
+
+t0 = time.monotonic()
+call = ck.call_with_timeout(stubborn, timeout=0.3)
+print(call.status, time.monotonic() - t0)
+"""
+
+
+def test_a_loop_that_swallows_the_first_alarm_is_still_stopped():
+    # catches: the alarm not re-armed after a bare except swallowed it (in a process of its own, so that the
+    # planted bug fails this test in seconds instead of hanging the suite)
+    try:
+        proc = subprocess.run([sys.executable, "-c", STUBBORN], capture_output=True, text=True, timeout=20)
+    except subprocess.TimeoutExpired:
+        pytest.fail("the loop was not stopped: the alarm was swallowed once and never came back")
+    status, seconds = proc.stdout.split()
+    assert status == "timeout" and float(seconds) < 3
 
 
 def test_an_inner_call_keeps_the_outer_deadline():
