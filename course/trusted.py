@@ -164,7 +164,7 @@ class Kernel:
         deadline = time.monotonic() + timeout
         outputs: list = []
         messages: list = []
-        size = 0
+        size = payloads = 0
         idle = False
         interrupted = False
         status = "ok"
@@ -195,7 +195,11 @@ class Kernel:
                 continue
             if kind == "execute_input":
                 continue
-            messages.append(msg)
+            payload = kind in ("display_data", "execute_result") and wire.MIME in content.get("data", {})
+            if payload:
+                payloads += 1
+            if (payload and payloads <= 3) or (not payload and size <= MAX_OUTPUT_CHARS):
+                messages.append(msg)  # bounded: a kernel may print, or publish, without end
             if kind == "clear_output":
                 if content.get("wait"):
                     clear_pending = True
