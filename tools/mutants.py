@@ -394,7 +394,7 @@ TRUST = (C + "test_trusted.py",)
 CHK, WIRE, SCORER, HIDDEN = "course/checks.py", "course/wire.py", "course/scorer.py", "course/hidden.py"
 
 CHECKS = [
-    Mutant("sanity", CHK, "def _clamp(x: Any, points: float) -> float:\n",
+    Mutant("sanity-checks", CHK, "def _clamp(x: Any, points: float) -> float:\n",
            "def _clamp(x: Any, points: float) -> float:\n    raise RuntimeError('sanity mutant')\n",
            "every score clamp raises: if this survives, the copy of course/ is not what the tests import",
            CK_TESTS, sanity=True),
