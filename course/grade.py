@@ -517,8 +517,15 @@ def html_text(page: str) -> str:
     return html.unescape(re.sub(r"<[^>]+>", "", page))
 
 
-def feedback_leaks(page: str, source_nb) -> list[str]:
-    text = {" ".join(line.split()) for line in html_text(page).split("\n")}
+def own_lines(nb) -> set[str]:
+    """The lines a student's notebook holds outside its test cells: text of theirs that may match a hidden line
+    (an idiom such as `for _ in range(60):`) without being a leak."""
+    return {" ".join(line.split()) for c in nb.cells if not nbu.is_test(c) for line in c.source.split("\n")}
+
+
+def feedback_leaks(page: str, source_nb, own: set[str] = frozenset()) -> list[str]:
+    """Hidden-test lines that appear in a feedback page, other than lines the student wrote themselves."""
+    text = {" ".join(line.split()) for line in html_text(page).split("\n")} - set(own)
     return sorted(line for line in hidden_lines(source_nb) if line in text)
 
 
@@ -619,8 +626,13 @@ def grade(
         source_nb = nbu.read(bld.notebook_path(root, "source", aid))
         for page in sorted((root / "feedback").glob(f"*/{aid}/*.html")):
             student = page.parent.parent.name
-            leaks = feedback_leaks(page.read_text(encoding="utf-8"), source_nb)
-            leaks += untrusted_tests(root / "autograded" / student / aid / f"{aid}.ipynb")
+            autograded = root / "autograded" / student / aid / f"{aid}.ipynb"
+            try:
+                own = own_lines(nbu.read(autograded))
+            except Exception:
+                own = set()
+            leaks = feedback_leaks(page.read_text(encoding="utf-8"), source_nb, own)
+            leaks += untrusted_tests(autograded)
             if leaks:
                 page.unlink()  # a student must never receive it
                 report.problems.append(
