@@ -72,6 +72,7 @@ import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from . import diagnose
 from .wire import Opaque, Unreadable
 
 #: Names of the helpers that return points; the notebook lint requires every test cell to end in one of them.
@@ -524,6 +525,14 @@ def _key_points(K: sp.Matrix, names, sample, n, deadline) -> tuple[list[dict], n
     return points, np.array(values)
 
 
+def _slip(answer, key, av, kv, points, values, close) -> str | None:
+    """diagnose.slip, or None when the diagnosis itself cannot finish (time, an odd expression)."""
+    try:
+        return diagnose.slip(answer, key, av, kv, points, values, close)
+    except Exception:
+        return None
+
+
 def _unknown_names(A: sp.Matrix, allowed: set[str]) -> list[str]:
     return sorted(set(_variables(_without_function_args(A))) - allowed)
 
@@ -590,9 +599,23 @@ def check_expr(
         return 0.0
     names = _labels(name, K.shape, labels)
     right = 0
+
+    def close(a, b):
+        return _close(a, b, rtol, atol)
+
+    def values(expr, pts):
+        return _evaluate(sp.Matrix([[expr]]), pts, deadline)[:, 0]
+
+    wrong = [k for k in range(kv.shape[1]) if not close(av[:, k], kv[:, k]).all()]
+    explained = set()
+    for i, j in diagnose.swapped(av, kv, wrong, close):
+        fb.say(f"{names[i]} and {names[j]} are the right entries in each other's places.")
+        explained |= {i, j}
     for k in range(kv.shape[1]):
         entry_unknown = _unknown_names(sp.Matrix([A[k]]), allowed) if unknown else []
         ok = _close(av[:, k], kv[:, k], rtol, atol)
+        if k in explained:
+            continue
         if entry_unknown:
             fb.say(
                 f"{names[k]} uses {_names_list(entry_unknown)}, which "
@@ -600,8 +623,9 @@ def check_expr(
             )
         elif ok.all():
             right += 1
-        elif _close(-av[:, k], kv[:, k], rtol, atol).all():
-            fb.say(f"{names[k]} has the right size but the opposite sign.")
+        elif np.isfinite(av[:, k]).all() and (slip := _slip(A[k], K[k], av[:, k], kv[:, k], points, values,
+                                                            close)):
+            fb.say(f"{names[k]} {slip}.")
         elif not np.isfinite(av[:, k]).all():
             fb.say(
                 f"{names[k]} does not evaluate to a finite number at {int((~np.isfinite(av[:, k])).sum())} "

@@ -392,6 +392,7 @@ C = "tests/course/"
 CK_TESTS = (C + "test_checks_mutation_gaps.py", C + "test_checks.py")
 TRUST = (C + "test_trusted.py",)
 CHK, WIRE, SCORER, HIDDEN = "course/checks.py", "course/wire.py", "course/scorer.py", "course/hidden.py"
+DIAG, DIAG_TESTS = "course/diagnose.py", (C + "test_diagnosis.py",)
 
 CHECKS = [
     Mutant("sanity-checks", CHK, "def _clamp(x: Any, points: float) -> float:\n",
@@ -436,6 +437,12 @@ CHECKS = [
     Mutant("hidden-bound-names-requested", HIDDEN, "n not in v.bound and n not in _BUILTINS",
            "n not in _BUILTINS", "names the hidden test binds itself are asked of the student's kernel",
            TRUST + (C + "test_build.py",)),
+    Mutant("diagnose-no-term-classes", DIAG, "    if len(parts) > 1:\n", "    if False:\n",
+           "a missing or doubled class of terms (gravity, Coriolis) is not recognised", DIAG_TESTS),
+    Mutant("diagnose-no-swapped-entries", DIAG, "            if close(av[:, i], kv[:, j]).all() and close(av[:, j], kv[:, i]).all():",
+           "            if False:", "entries in each other's places are not recognised", DIAG_TESTS),
+    Mutant("diagnose-rate-class", DIAG, "    if order == 1:\n        return \"velocity\"",
+           "    if order == 1:\n        return \"other\"", "velocity products not classified", DIAG_TESTS),
     Mutant("hidden-no-taint-check", HIDDEN, "        if _mentions(cases, tainted):",
            "        if False:", "inputs chosen with the key pass the lint", TRUST + (C + "test_build.py",)),
 ]
