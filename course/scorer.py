@@ -192,8 +192,6 @@ def _answer(name, data, channel):
         return wire.Unreadable(f"{name} is not defined: was its cell deleted, or did it not run?")
     if isinstance(data, dict) and data.get("t") == "bad":
         return wire.Unreadable(f"{name} could not be read: {str(data.get('v'))[:200]}.")
-    if isinstance(data, wire.Unreadable):
-        return data
     return wire.decode(data, name=name, remote=lambda h, p: RemoteFunction(h, p, channel))
 
 

@@ -332,8 +332,7 @@ class _Run:
         return True
 
     def run(self) -> None:
-        if not self._new_kernel():
-            self.replay = []
+        self._new_kernel()  # when it cannot start, gave_up says why and every test scores 0
         restarts = 0
         for index, cell in enumerate(self.nb.cells):
             if cell.cell_type != "code":

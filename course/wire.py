@@ -108,9 +108,7 @@ def encode(value, handles: dict | None = None, _depth: int = 0):
         items = list(value)
         if len(items) > MAX_ARRAY:
             raise WireError("too many items")
-        tag = {list: "list", tuple: "tuple"}.get(type(value), None)
-        if tag is None:
-            tag = "tuple" if isinstance(value, tuple) else "list" if isinstance(value, list) else "set"
+        tag = "tuple" if isinstance(value, tuple) else "list" if isinstance(value, list) else "set"
         return {"t": tag, "v": [encode(x, handles, d) for x in items]}
     if isinstance(value, dict):
         if len(value) > MAX_ARRAY:
