@@ -12,9 +12,10 @@ mutant that breaks everything: if it survives, the tests are not importing the m
 void.
 
 Groups: "library" (lib/robodyn without symbolic/), "symbolic" (lib/robodyn/symbolic), "checks" (the check
-helpers and the trusted grading pieces in course/: checks, diagnose, wire, scorer, hidden). To add a group, add GROUPS["checks"] = [...] with its own sanity mutant and test
-paths, IMPORTS["checks"] = ("course.checks",) so the run verifies that module comes from the copy, and any
-extra top-level path its tests need to COPY. `python tools/mutate.py --group checks` then runs it alone.
+helpers and the trusted grading pieces in course/: checks, diagnose, wire, scorer, hidden). To add a group, add
+GROUPS[name] = [...] with its own sanity mutant and test paths, IMPORTS[name] = (modules,) so the run verifies
+that they come from the copy, and any extra top-level path its tests need to COPY; `python tools/mutate.py
+--group name` then runs it alone.
 """
 
 from __future__ import annotations
