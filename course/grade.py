@@ -364,37 +364,53 @@ def _norm(text: str) -> str:
     return "\n".join(line.rstrip() for line in text.strip().split("\n"))
 
 
-def _match_by_content(picked: list, source_nb, trusted: dict, order: list[str]) -> list[str]:
+@dataclass
+class _Picked:
+    """A cell of a submission on its way into the clean notebook."""
+
+    kind: str  # code, markdown or raw
+    text: str
+    gid: str | None  # a grade id the gradebook knows, or None
+    had_meta: bool = False  # the student's cell carried nbgrader metadata
+
+
+def _match_by_content(picked: list[_Picked], source_nb, trusted: dict, order: list[str]) -> list[str]:
     """Give cells whose metadata was lost their grade ids back: locked cells by their (release) text, an
     answer by being the last unclaimed cell of its kind before its first test cell."""
-    present = {item[2] for item in picked if item[2]}
+    present = {p.gid for p in picked if p.gid}
     matched = []
+
+    def claim(p: _Picked, gid: str) -> None:
+        p.gid = gid
+        present.add(gid)
+        matched.append(gid)
+
     for gid in order:
         src = trusted[gid]
         if gid in present or not nbu.meta(src).get("locked"):
             continue
         text = _norm(nbu.without(src.source, nbu.HIDDEN) if nbu.is_test(src) else src.source)
-        for item in picked:
-            if item[2] is None and item[0] == src.cell_type and _norm(item[1]) == text:
-                item[2] = gid
-                present.add(gid)
-                matched.append(gid)
-                break
+        hit = next((p for p in picked if p.gid is None and p.kind == src.cell_type and _norm(p.text) == text), None)
+        if hit is not None:
+            claim(hit, gid)
     for gid, tests in nbu.tests_by_answer(source_nb).items():
         if gid in present or not tests:
             continue
-        at = next((i for i, item in enumerate(picked) if item[2] in tests), None)
+        at = next((i for i, p in enumerate(picked) if p.gid in tests), None)
         if at is None:
             continue
-        for item in reversed(picked[:at]):
-            if item[2] is not None and item[2] not in tests:
-                break  # an answer sits between its test and the cell before it
-            if item[2] is None and item[0] == trusted[gid].cell_type:
-                item[2] = gid
-                present.add(gid)
-                matched.append(gid)
+        for p in reversed(picked[:at]):
+            if p.gid is not None and p.gid not in tests:
+                break  # an answer sits between its test and the graded cell before it
+            if p.gid is None and p.kind == trusted[gid].cell_type:
+                claim(p, gid)
                 break
     return matched
+
+
+def _graded_or_locked(cell) -> bool:
+    m = nbu.meta(cell)
+    return bool(m.get("locked") or m.get("grade") or m.get("solution"))
 
 
 def canonical(raw, source_nb):
@@ -403,12 +419,12 @@ def canonical(raw, source_nb):
 
     notes: list[str] = []
     trusted = {nbu.grade_id(c): c for c in source_nb.cells if nbu.grade_id(c)}
-    order = [nbu.grade_id(c) for c in source_nb.cells if nbu.grade_id(c)]
+    order = list(trusted)
     cells_in = raw.get("cells") if isinstance(raw, dict) else None
     if not isinstance(cells_in, list):
         notes.append("the file holds no notebook cells; it was graded as an empty notebook")
         cells_in = []
-    picked = []  # [cell_type, source, grade id or None, had nbgrader metadata]
+    picked: list[_Picked] = []
     skipped = 0
     for c in cells_in:
         kind = c.get("cell_type") if isinstance(c, dict) else None
@@ -418,56 +434,48 @@ def canonical(raw, source_nb):
         meta = c.get("metadata") if isinstance(c.get("metadata"), dict) else {}
         m = meta.get("nbgrader")
         gid = m.get("grade_id") if isinstance(m, dict) and isinstance(m.get("grade_id"), str) else None
-        picked.append([kind, _text(c.get("source")), gid if gid in trusted else None, m is not None])
+        picked.append(_Picked(kind, _text(c.get("source")), gid if gid in trusted else None, m is not None))
     if skipped:
         notes.append(f"skipped {skipped} entr{'y' if skipped == 1 else 'ies'} that are not notebook cells")
-    stripped = sum(1 for item in picked if item[3] and not item[2])
-    last = {item[2]: i for i, item in enumerate(picked) if item[2]}
-    duplicates = sorted({item[2] for i, item in enumerate(picked) if item[2] and last[item[2]] != i})
-    for i, item in enumerate(picked):
-        if item[2] and last[item[2]] != i:
-            item[2] = None
+    stripped = sum(1 for p in picked if p.had_meta and not p.gid)
+    last = {p.gid: i for i, p in enumerate(picked) if p.gid}
+    duplicates = sorted({p.gid for i, p in enumerate(picked) if p.gid and last[p.gid] != i})
+    for i, p in enumerate(picked):
+        if p.gid and last[p.gid] != i:
+            p.gid = None  # an earlier copy: kept as the student's own cell
     matched = _match_by_content(picked, source_nb, trusted, order)
     if matched:
         notes.append(f"recognised cell(s) {', '.join(matched)} by their content (their metadata was missing)")
-    present = {item[2] for item in picked if item[2]}
-    restored = [gid for gid in order if gid not in present and (nbu.meta(trusted[gid]).get("locked")
-                                                             or nbu.meta(trusted[gid]).get("grade")
-                                                             or nbu.meta(trusted[gid]).get("solution"))]
-    for gid in restored:
-        prev = order.index(gid)
-        at = 0
-        for before in reversed(order[:prev]):
-            hits = [i for i, item in enumerate(picked) if item[2] == before]
-            if hits:
-                at = hits[0] + 1
-                break
+    present = {p.gid for p in picked if p.gid}
+    restored = [gid for gid in order if gid not in present and _graded_or_locked(trusted[gid])]
+    for gid in restored:  # after the nearest cell before it in the source that is here, or first
+        before = reversed(order[: order.index(gid)])
+        at = next((i + 1 for b in before for i, p in enumerate(picked) if p.gid == b), 0)
         src = trusted[gid]
         text = src.source
         if nbu.meta(src).get("solution") and not nbu.meta(src).get("locked"):
             text = nbu.without(text, nbu.SOLUTION) if src.cell_type == "code" else ""
-        picked.insert(at, [src.cell_type, text, gid, True])
+        picked.insert(at, _Picked(src.cell_type, text, gid))
     cells = []
-    for kind, text, gid, _ in picked:
-        if gid:
-            src = trusted[gid]
+    make = {"code": v4.new_code_cell, "markdown": v4.new_markdown_cell, "raw": v4.new_raw_cell}
+    for p in picked:
+        kind, text = p.kind, p.text
+        if p.gid:
+            src = trusted[p.gid]
             if kind != src.cell_type:
-                notes.append(f"cell {gid} was changed into a {kind} cell; graded as a {src.cell_type} cell")
+                notes.append(f"cell {p.gid} was changed into a {kind} cell; graded as a {src.cell_type} cell")
                 kind = src.cell_type
             if nbu.meta(src).get("locked"):
                 text = src.source
-        make = {"code": v4.new_code_cell, "markdown": v4.new_markdown_cell, "raw": v4.new_raw_cell}[kind]
-        cell = make(source=text)
-        if gid:
-            m = {k: v for k, v in nbu.meta(trusted[gid]).items() if k != "checksum"}
+        cell = make[kind](source=text)
+        if p.gid:
+            m = {k: v for k, v in nbu.meta(trusted[p.gid]).items() if k != "checksum"}
             m["schema_version"] = 3
             cell.metadata["nbgrader"] = m
         cells.append(cell)
-    nb = v4.new_notebook(cells=cells, metadata={
-        "kernelspec": dict(source_nb.metadata.get("kernelspec", {"name": "python3", "display_name": "Python 3",
-                                                                  "language": "python"})),
-        "language_info": {"name": "python"},
-    })
+    kernelspec = source_nb.metadata.get("kernelspec", {"name": "python3", "display_name": "Python 3",
+                                                       "language": "python"})
+    nb = v4.new_notebook(cells=cells, metadata={"kernelspec": dict(kernelspec), "language_info": {"name": "python"}})
     if duplicates:
         notes.append(f"cell(s) {', '.join(duplicates)} appear more than once; the last copy was graded")
     if stripped > 0:
@@ -583,8 +591,7 @@ def grade(
         return report
     ensure_config(root)
     prepare_gradebook(root, ids, outline)
-    off = str((env or {}).get("COURSE_SANDBOX", os.environ.get("COURSE_SANDBOX", ""))).lower() in ("off", "0", "no")
-    if off or sandbox.mode() is None:
+    if sandbox.mode({**os.environ, **(env or {})}) is None:
         from .trusted import UNSANDBOXED
 
         out(UNSANDBOXED)

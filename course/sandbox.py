@@ -118,9 +118,10 @@ def _probe() -> str | None:
     return None
 
 
-def mode() -> str | None:
-    """How kernels are sandboxed here: "root", "userns", or None."""
-    setting = os.environ.get("COURSE_SANDBOX", "").strip().lower()
+def mode(environ=None) -> str | None:
+    """How kernels are sandboxed here: "root", "userns", or None; COURSE_SANDBOX from `environ` (default
+    os.environ) can turn it off or require it."""
+    setting = (os.environ if environ is None else environ).get("COURSE_SANDBOX", "").strip().lower()
     if setting in ("off", "0", "no", "false"):
         return None
     found = _probe()

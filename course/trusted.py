@@ -43,6 +43,7 @@ from . import sandbox, wire
 from .scorer import Scorer
 
 MAX_OUTPUT_CHARS = 2_000_000  # per cell; the rest is dropped with a note
+MAX_RESTARTS = 3  # new kernels per submission after one died or hung
 KILLED_NOTE = (
     "This cell stopped the Python kernel while the notebook was graded; the cells after it were graded."
 )
@@ -296,6 +297,7 @@ class _Run:
         self.scorer = Scorer()
         self.kernel: Kernel | None = None
         self.replay: list[str] = []  # sources of the cells run so far, for a new kernel
+        self.restarts = 0
         self.gave_up = ""
 
     def record(self) -> dict:
@@ -308,6 +310,10 @@ class _Run:
 
     def left(self) -> float:
         return self.pp.submission_timeout - (time.monotonic() - self.started)
+
+    def _budget(self) -> float:
+        """Seconds for one execution: the cell timeout, within what is left of the submission's."""
+        return min(self.pp.timeout, max(self.left(), 1))
 
     def close(self) -> None:
         if self.kernel is not None:
@@ -325,15 +331,22 @@ class _Run:
             self.problems.append(self.gave_up)
             return False
         for code in self.replay:
-            status, _, _ = self.kernel.execute(code, min(self.pp.timeout, max(self.left(), 1)))
+            status, _, _ = self.kernel.execute(code, self._budget())
             if status in ("died", "hung"):
                 self.gave_up = "the kernel stopped again while the cells before were run once more"
                 return False
         return True
 
+    def _recover(self, status: str, event: dict) -> None:
+        """After a kernel died or hung: record it, and start a new one that replays the cells before (at most
+        MAX_RESTARTS times per submission, however the kernel stopped)."""
+        self.events.append({**event, "event": status})
+        self.restarts += 1
+        if self.restarts > MAX_RESTARTS or not self._new_kernel():
+            self.gave_up = self.gave_up or "the kernel stopped too often"
+
     def run(self) -> None:
         self._new_kernel()  # when it cannot start, gave_up says why and every test scores 0
-        restarts = 0
         for index, cell in enumerate(self.nb.cells):
             if cell.cell_type != "code":
                 continue
@@ -349,7 +362,7 @@ class _Run:
                 cell.outputs = [_note(f"Not run: {self.gave_up}.")]
                 continue
             self.kernel.count += 1
-            status, outputs, _ = self.kernel.execute(cell.source, min(self.pp.timeout, max(self.left(), 1)))
+            status, outputs, _ = self.kernel.execute(cell.source, self._budget())
             cell.outputs = outputs
             cell.execution_count = self.kernel.count
             if status == "timeout":
@@ -358,10 +371,7 @@ class _Run:
             if status in ("died", "hung"):
                 note = KILLED_NOTE if status == "died" else HUNG_NOTE.format(s=self.pp.timeout)
                 cell.outputs.append(_error("KernelStopped", note))
-                self.events.append({"cell": index, "grade_id": gid, "event": status})
-                restarts += 1
-                if restarts > 3 or not self._new_kernel():
-                    self.gave_up = self.gave_up or "the kernel stopped too often"
+                self._recover(status, {"cell": index, "grade_id": gid})
                 continue
             self.replay.append(cell.source)
 
@@ -369,12 +379,10 @@ class _Run:
         if self.gave_up or self.kernel is None:
             return {n: _bad(self.gave_up or "no kernel") for n in names}
         code = EMIT.format(names=names, token=self.token)
-        status, _, messages = self.kernel.execute(code, min(self.pp.timeout, max(self.left(), 1)), False)
+        status, _, messages = self.kernel.execute(code, self._budget(), False)
         payload = _payload(messages, self.token)
         if status in ("died", "hung"):
-            self.events.append({"event": status, "while": "reading answers"})
-            if not self._new_kernel():
-                self.gave_up = self.gave_up or "the kernel stopped while the answers were read"
+            self._recover(status, {"while": "reading answers"})
         answers = (payload or {}).get("answers") if isinstance(payload, dict) else None
         if not isinstance(answers, dict):
             return {n: _bad("the notebook sent nothing for it") for n in names}
@@ -388,12 +396,10 @@ class _Run:
         except (TypeError, ValueError):
             return {"status": "bad"}
         code = CALL.format(handle=handle, args=args_text, token=self.token)
-        status, outputs, messages = self.kernel.execute(code, timeout, False)
+        status, _, messages = self.kernel.execute(code, timeout, False)
         printed = any(m["header"]["msg_type"] == "stream" for m in messages)
         if status in ("died", "hung"):
-            self.events.append({"event": status, "while": f"calling a function answer ({handle})"})
-            if not self._new_kernel():
-                self.gave_up = self.gave_up or "the kernel stopped while a function answer ran"
+            self._recover(status, {"while": f"calling a function answer ({handle})"})
             return {"status": "dead" if status == "died" else "timeout", "printed": printed}
         if status == "timeout":
             return {"status": "timeout", "printed": printed}
